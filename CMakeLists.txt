@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(pellet VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(PELLET_BUILD_TESTS "Build the test suite" ON)
+option(PELLET_WERROR "Treat warnings as errors" OFF)
+option(PELLET_NATIVE "Tune for this CPU (-march=native)" OFF)
+option(PELLET_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+
+# Order matters (build-notes P2/P3): TBB from its config before anything that ships a FindTBB.
+find_package(TBB 2021 CONFIG REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(tomlplusplus 3 CONFIG REQUIRED)
+find_package(CLI11 2 CONFIG REQUIRED)
+find_package(ZLIB REQUIRED)
+
+add_library(pellet_warnings INTERFACE)
+target_compile_options(pellet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>
+                       $<$<BOOL:${PELLET_WERROR}>:-Werror>)
+if(PELLET_NATIVE)
+  target_compile_options(pellet_warnings INTERFACE -march=native)
+endif()
+if(PELLET_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(plugins)
+add_subdirectory(scenarios)
+
+if(PELLET_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,160 @@
+#pragma once
+/// @file contact_model.hpp
+/// The contact laws. A law is a normal part (Hertz or linear), a normal damping (one that
+/// lets the force turn attractive, as LIGGGHTS, or one that forbids attraction and still
+/// gives the requested restitution), the Mindlin-type tangential spring with Coulomb limit,
+/// and an optional rolling resistance. Equations and sources: docs/contact-models.md.
+///
+/// The per-contact functions below are inline so that the batched kernels in contacts.cpp
+/// are compiled once per combination of parts and contain no indirect call per contact.
+
+#include "pellet/engine/material.hpp"
+#include "pellet/engine/vec3.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace pellet {
+
+enum class NormalLaw { Hertz, Linear };
+enum class NormalDamping {
+    Viscoelastic,  ///< Hertz: gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*) (Tsuji, LIGGGHTS); the force may turn attractive
+    NonAttractive, ///< Hertz: c = 2 gamma(e) sqrt(m* S_n) (Thornton et al. 2013), force clipped at F_n >= 0
+};
+enum class RollingLaw { None, ConstantTorque, SpringDashpot };
+
+struct ContactModel {
+    NormalLaw normal = NormalLaw::Hertz;
+    NormalDamping damping = NormalDamping::Viscoelastic;
+    RollingLaw rolling = RollingLaw::None;
+    double linearStiffness = 0.0;        ///< k_n [N/m] of the linear law
+    double linearTangentialRatio = 2.0 / 7.0; ///< k_t / k_n of the linear law
+    double rollingDamping = 0.3;         ///< eta_r of the spring-dashpot rolling law [-]
+};
+
+/// Coefficients of one pair of materials, derived once from the table.
+struct PairCoefficients {
+    double eStar = 0.0;       ///< effective Young's modulus E* [Pa]
+    double gStar = 0.0;       ///< effective shear modulus G* [Pa]
+    double dampingFactor = 0.0;           ///< c_n / sqrt(k m*): see CoefficientTable
+    double tangentialDampingFactor = 0.0; ///< c_t / sqrt(k_t m*)
+    double friction = 0.0;
+    double rollingFriction = 0.0;
+};
+
+/// beta = ln e / sqrt(ln^2 e + pi^2); beta = -1 at e = 0 and 0 at e = 1.
+double restitutionBeta(double e);
+/// Thornton, Cummins & Cleary (2013) damping ratio gamma(e) for the non-attractive Hertz law.
+double thorntonGamma(double e);
+
+/// A pair table over all material pairs, for one contact model.
+class CoefficientTable {
+public:
+    CoefficientTable() = default;
+    CoefficientTable(const MaterialTable& materials, const ContactModel& model);
+    const PairCoefficients& operator()(std::uint16_t a, std::uint16_t b) const { return mCoeff[a * mN + b]; }
+
+private:
+    std::size_t mN = 0;
+    std::vector<PairCoefficients> mCoeff;
+};
+
+/// One contact as a law sees it.
+struct ContactGeometry {
+    double overlap;    ///< delta > 0 [m]
+    Vec3 normal;       ///< unit normal, from j (or the wall) towards i
+    Vec3 vRel;         ///< velocity of i's contact point relative to j's [m/s]
+    Vec3 omegaRel;     ///< omega_i - omega_j [rad/s]
+    double rEff;       ///< R* [m]
+    double mEff;       ///< m* [kg]
+    double rollInertia; ///< inertia about the contact point, in series [kg m^2]
+};
+
+/// What a contact remembers between steps (zero when it is made).
+struct ContactHistory {
+    Vec3 tangential; ///< accumulated tangential displacement xi [m]
+    Vec3 rolling;    ///< accumulated relative rolling rotation [rad]
+};
+
+struct ContactForce {
+    Vec3 force;         ///< on i [N]
+    Vec3 rollingTorque; ///< on i (minus this on j) [N m]
+    double normalForce; ///< signed F_n [N]
+};
+
+/// Projects a history vector onto the current tangent plane and keeps its length, so that a
+/// spring carried by a rotating contact neither grows nor shrinks (as LIGGGHTS does).
+inline Vec3 rotateOntoPlane(const Vec3& h, const Vec3& n)
+{
+    const double before = norm2(h);
+    if (before == 0.0) return h;
+    Vec3 p = h - dot(h, n) * n;
+    const double after = norm2(p);
+    return after > 0.0 ? p * std::sqrt(before / after) : Vec3{};
+}
+
+template <NormalLaw N, NormalDamping D, RollingLaw R>
+inline ContactForce evaluateContact(const ContactModel& model, const PairCoefficients& c, const ContactGeometry& g,
+                                    ContactHistory& h, double dt)
+{
+    const Vec3& n = g.normal;
+    const double vn = dot(g.vRel, n);
+    const Vec3 vt = g.vRel - vn * n;
+
+    double normalStiffness; // dF_n/d(delta): the tangent stiffness, used for damping and rolling
+    double kt;
+    double fn;
+    if constexpr (N == NormalLaw::Hertz) {
+        const double sqrtRd = std::sqrt(g.rEff * g.overlap);
+        normalStiffness = 2.0 * c.eStar * sqrtRd;
+        kt = 8.0 * c.gStar * sqrtRd;
+        const double elastic = (2.0 / 3.0) * normalStiffness * g.overlap;
+        fn = elastic - c.dampingFactor * std::sqrt(normalStiffness * g.mEff) * vn;
+    } else {
+        normalStiffness = model.linearStiffness;
+        kt = model.linearTangentialRatio * model.linearStiffness;
+        fn = normalStiffness * g.overlap - c.dampingFactor * std::sqrt(normalStiffness * g.mEff) * vn;
+    }
+    if constexpr (D == NormalDamping::NonAttractive) fn = std::max(fn, 0.0);
+
+    // Tangential spring with Coulomb limit (LIGGGHTS "tangential history").
+    h.tangential = rotateOntoPlane(h.tangential, n) + vt * dt;
+    Vec3 ft = -kt * h.tangential;
+    const double ftMax = c.friction * std::abs(fn);
+    const double springForce2 = norm2(ft);
+    if (springForce2 > ftMax * ftMax) {
+        const double ratio = ftMax / std::sqrt(springForce2);
+        ft *= ratio;
+        h.tangential *= ratio;
+    } else {
+        ft -= c.tangentialDampingFactor * std::sqrt(kt * g.mEff) * vt;
+    }
+
+    Vec3 rollingTorque;
+    if constexpr (R != RollingLaw::None) {
+        const Vec3 wr = g.omegaRel - dot(g.omegaRel, n) * n; // rolling, not twisting
+        const double mMax = c.rollingFriction * g.rEff * std::abs(fn);
+        if constexpr (R == RollingLaw::ConstantTorque) {
+            const double w = norm(wr);
+            // Never reverse the relative rolling within one step: that is the chatter of the
+            // plain constant-torque model at rest.
+            if (w > 0.0) rollingTorque = -(std::min(mMax, g.rollInertia * w / dt) / w) * wr;
+        } else {
+            const double kr = 2.25 * normalStiffness * c.rollingFriction * c.rollingFriction * g.rEff * g.rEff;
+            h.rolling = rotateOntoPlane(h.rolling, n) + wr * dt;
+            rollingTorque = -kr * h.rolling;
+            const double m2 = norm2(rollingTorque);
+            if (m2 > mMax * mMax) { // fully mobilised: plastic, no viscous part (Ai et al. 2011)
+                const double ratio = mMax / std::sqrt(m2);
+                rollingTorque *= ratio;
+                h.rolling *= ratio;
+            } else {
+                rollingTorque -= model.rollingDamping * 2.0 * std::sqrt(g.rollInertia * kr) * wr;
+            }
+        }
+    }
+    return {fn * n + ft, rollingTorque, fn};
+}
+
+} // namespace pellet

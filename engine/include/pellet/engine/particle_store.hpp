@@ -1,0 +1,75 @@
+#pragma once
+/// @file particle_store.hpp
+/// The particles as a structure of arrays: one contiguous column per attribute. The solver
+/// state (position, velocity, angular velocity, force, torque) is kept apart from the
+/// per-particle constants and the bookkeeping columns so that hot loops touch only what they
+/// use. Particles are addressed by index in loops; the stable id survives reordering.
+
+#include "pellet/engine/vec3.hpp"
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace pellet {
+
+using ParticleId = std::uint32_t;
+
+enum ParticleFlags : std::uint8_t {
+    kFlagNone = 0,
+    kFlagFixed = 1, ///< not moved by the integrator (velocity and spin stay as set)
+};
+
+/// What is needed to create one particle. SI units.
+struct ParticleInit {
+    Vec3 position;
+    Vec3 velocity;
+    Vec3 omega;
+    double radius = 0.0;   ///< [m]
+    double density = 0.0;  ///< [kg/m^3]
+    std::uint16_t material = 0;
+    std::uint8_t flags = kFlagNone;
+};
+
+struct ParticleStore {
+    // Solver state.
+    std::vector<Vec3> position;  ///< [m]
+    std::vector<Vec3> velocity;  ///< [m/s]
+    std::vector<Vec3> omega;     ///< angular velocity [rad/s]
+    std::vector<Vec3> force;     ///< [N], total of the current step
+    std::vector<Vec3> torque;    ///< [N m]
+    // Per-particle constants.
+    std::vector<double> radius;      ///< [m]
+    std::vector<double> mass;        ///< [kg]
+    std::vector<double> invMass;     ///< [1/kg], 0 for fixed particles
+    std::vector<double> invInertia;  ///< [1/(kg m^2)], 0 for fixed particles
+    // Bookkeeping.
+    std::vector<ParticleId> id;          ///< stable id, unique, survives reordering
+    std::vector<std::uint16_t> material; ///< index into the material table
+    std::vector<std::uint8_t> flags;
+
+    std::size_t size() const { return position.size(); }
+    bool empty() const { return position.empty(); }
+
+    /// Appends a particle with the next free id and returns that id.
+    ParticleId add(const ParticleInit& p);
+
+    /// Reorders every column: new index k holds the particle that was at newToOld[k].
+    void permute(std::span<const std::uint32_t> newToOld);
+
+    /// Index of each id (ids are dense from 0, so this is a plain vector).
+    std::vector<std::uint32_t> indexById() const;
+
+    ParticleId nextId = 0;
+};
+
+/// Applies a permutation to any per-particle column (new k <- old newToOld[k]).
+template <class T>
+void permuteColumn(std::vector<T>& column, std::span<const std::uint32_t> newToOld)
+{
+    std::vector<T> out(column.size());
+    for (std::size_t k = 0; k < newToOld.size(); ++k) out[k] = column[newToOld[k]];
+    column.swap(out);
+}
+
+} // namespace pellet

@@ -1,0 +1,42 @@
+#pragma once
+/// @file plugin.hpp
+/// The plugin interface. A plugin is a small object with a name that uses some hooks of the
+/// step: it may add per-particle forces every step (in a fixed phase), and act after each
+/// step, for example an output every so many steps or a fluid solve every k steps. The engine
+/// calls only the plugins the scene created, in the order the scene created them.
+
+#include <string>
+#include <string_view>
+
+namespace pellet {
+
+class World;
+
+enum class ForcePhase {
+    None,          ///< adds no force
+    Body,          ///< before the contacts (gravity, external fields)
+    AfterContacts, ///< after particle and wall contacts (fluid coupling, probes that need F)
+};
+
+enum class RunStatus { Completed, Failed, Interrupted };
+
+class Plugin {
+public:
+    virtual ~Plugin() = default;
+    virtual std::string_view name() const = 0;
+
+    /// Once, before the first step; `restarting` is true when the state came from a checkpoint.
+    virtual void setup(World& /*world*/, bool /*restarting*/) {}
+    /// Once, after the initial forces are known and before the first step (initial output).
+    virtual void start(World& /*world*/) {}
+    virtual ForcePhase forcePhase() const { return ForcePhase::None; }
+    /// Adds to world.particles.force/torque; called every step in forcePhase(). Must write
+    /// only per-particle entries it owns by index, so that the result is thread-count independent.
+    virtual void addForces(World& /*world*/) {}
+    /// After each completed step.
+    virtual void afterStep(World& /*world*/) {}
+    /// Once, at the end of the run (also after a failure, with the status).
+    virtual void finish(World& /*world*/, RunStatus /*status*/) {}
+};
+
+} // namespace pellet

@@ -1,0 +1,111 @@
+#pragma once
+/// @file world.hpp
+/// The world: particles, materials, walls, the contact model and its state, the active
+/// plugins, and one time step (see docs/ARCHITECTURE.md, "One time step").
+
+#include "pellet/engine/contact_model.hpp"
+#include "pellet/engine/contacts.hpp"
+#include "pellet/engine/material.hpp"
+#include "pellet/engine/particle_store.hpp"
+#include "pellet/engine/plugin.hpp"
+#include "pellet/engine/walls.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace pellet {
+
+struct EngineSettings {
+    double dt = 0.0;              ///< time step [s]
+    double skin = 0.0;            ///< Verlet skin [m]
+    int reorderInterval = 20;     ///< reorder along a Morton curve every this many list builds (0: never)
+};
+
+/// Wall-clock seconds spent in each phase of the step.
+struct Profile {
+    enum Phase { Neighbors, Contacts, Walls, Integrate, Plugins, Count };
+    std::array<double, Count> seconds{};
+    std::uint64_t neighborBuilds = 0;
+    static const char* phaseName(int p);
+};
+
+/// Where the run is in its list of stages (saved in checkpoints).
+struct RunState {
+    std::size_t stage = 0;
+    std::uint64_t stageStartStep = 0; ///< step at which the current stage began
+};
+
+class World {
+public:
+    World();
+    ~World();
+    World(const World&) = delete;
+    World& operator=(const World&) = delete;
+
+    ParticleStore particles;
+    MaterialTable materials;
+    std::vector<std::unique_ptr<Wall>> walls;
+    ContactModel contactModel;
+    EngineSettings settings;
+    std::vector<std::unique_ptr<Plugin>> plugins;
+
+    double time = 0.0;
+    std::uint64_t step = 0;
+    RunState run;
+    Profile profile;
+
+    /// Prepares the contact tables, builds the neighbour list and computes the forces of the
+    /// current state, so that the first step can start. Call after particles are in place.
+    void initialize();
+    /// Like initialize(), but for a state restored from a checkpoint: the list is rebuilt from
+    /// the saved reference positions, the saved contact history is put back on it, and the saved
+    /// forces are kept, so the continuation is bitwise identical to an uninterrupted run.
+    void initializeFromCheckpoint(std::vector<Vec3> referencePositions, const std::vector<SavedContact>& saved,
+                                  std::uint64_t neighborBuilds);
+    /// Advances one time step. Returns false (and sets failure()) when the state became
+    /// non-finite; the state is then that of the failed step.
+    bool advance();
+
+    const std::optional<std::string>& failure() const { return mFailure; }
+
+    // Read access to contacts, for outputs and analyses.
+    const PairList& pairs() const { return mPairs; }
+    const std::vector<WallContactColumn>& wallContacts() const { return mWallContacts; }
+    const std::vector<WallLoad>& wallLoads() const { return mWallLoads; }
+    std::vector<SavedContact> savedContacts() const;
+    /// The tangential/rolling history of each particle with one wall (for checkpoint restore).
+    std::vector<ContactHistory>& wallContactHistory(std::size_t wall);
+
+    double kineticEnergy() const; ///< translational + rotational [J]
+    Vec3 momentum() const;        ///< [kg m/s]
+    Vec3 angularMomentum() const; ///< about the origin, orbital + spin [kg m^2/s]
+    std::size_t touchingPairs() const;
+    double maxOverlapRatio() const; ///< max over touching pairs and walls of delta / d_min
+    /// FNV-1a hash of position, velocity and spin, in stable-id order.
+    std::uint64_t stateHash() const;
+    /// A sentence on the worst contact, for failure messages and stability tables.
+    std::string diagnose() const;
+
+private:
+    void prepareContactTables();
+    void rebuildNeighbors(bool allowReorder);
+    void reorder();
+    void buildPairList();
+    void restoreHistory(const std::vector<SavedContact>& saved);
+    void computeForces();
+    void firstHalfKick(double& maxDisplacement2);
+    bool secondHalfKick();
+
+    PairList mPairs;
+    std::vector<WallContactColumn> mWallContacts;
+    std::vector<WallLoad> mWallLoads;
+    struct Kernels;
+    std::unique_ptr<Kernels> mKernels; // the contact coefficient table and dispatch
+    std::optional<std::string> mFailure;
+};
+
+} // namespace pellet

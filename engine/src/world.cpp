@@ -1,0 +1,673 @@
+#include "pellet/engine/world.hpp"
+
+#include "pellet/engine/parallel.hpp"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <numeric>
+#include <sstream>
+
+namespace pellet {
+
+namespace {
+
+constexpr std::size_t kGrain = kParallelGrain;
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+
+std::uint64_t canonicalKey(ParticleId a, ParticleId b)
+{
+    return a < b ? (std::uint64_t(a) << 32) | b : (std::uint64_t(b) << 32) | a;
+}
+
+} // namespace
+
+const char* Profile::phaseName(int p)
+{
+    static const char* names[] = {"neighbors", "contacts", "walls", "integrate", "plugins"};
+    return names[p];
+}
+
+void WallContactColumn::resize(std::size_t n)
+{
+    history.resize(n);
+    force.resize(n);
+    overlap.resize(n);
+    normalForce.resize(n);
+    normal.resize(n);
+}
+
+void WallContactColumn::permute(std::span<const std::uint32_t> newToOld)
+{
+    permuteColumn(history, newToOld);
+    permuteColumn(force, newToOld);
+    permuteColumn(overlap, newToOld);
+    permuteColumn(normalForce, newToOld);
+    permuteColumn(normal, newToOld);
+}
+
+struct World::Kernels {
+    CoefficientTable coeff;
+};
+
+World::World() : mKernels(std::make_unique<Kernels>()) {}
+World::~World() = default;
+
+void World::prepareContactTables()
+{
+    mKernels->coeff = CoefficientTable(materials, contactModel);
+    mWallContacts.resize(walls.size());
+    for (auto& c : mWallContacts) c.resize(particles.size());
+    mWallLoads.assign(walls.size(), {});
+}
+
+void World::initialize()
+{
+    prepareContactTables();
+    rebuildNeighbors(true);
+    computeForces();
+}
+
+void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const std::vector<SavedContact>& saved,
+                                     std::uint64_t neighborBuilds)
+{
+    // Wall histories were restored by the caller into wallContactHistory(); keep them.
+    std::vector<std::vector<ContactHistory>> wallHistory;
+    for (auto& c : mWallContacts) wallHistory.push_back(c.history);
+    prepareContactTables();
+    for (std::size_t w = 0; w < wallHistory.size() && w < mWallContacts.size(); ++w)
+        if (wallHistory[w].size() == particles.size()) mWallContacts[w].history = std::move(wallHistory[w]);
+    mPairs.referencePosition = std::move(referencePositions);
+    buildPairList();
+    restoreHistory(saved);
+    profile.neighborBuilds = neighborBuilds;
+}
+
+std::vector<ContactHistory>& World::wallContactHistory(std::size_t wall)
+{
+    if (mWallContacts.size() != walls.size()) mWallContacts.resize(walls.size());
+    mWallContacts[wall].resize(particles.size());
+    return mWallContacts[wall].history;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Neighbour search
+
+std::vector<SavedContact> World::savedContacts() const
+{
+    std::vector<SavedContact> out;
+    const std::size_t n = mPairs.offset.empty() ? 0 : mPairs.offset.size() - 1;
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p) {
+            if (mPairs.overlap[p] <= 0.0) continue;
+            const ParticleId a = particles.id[i], b = particles.id[mPairs.partner[p]];
+            ContactHistory h = mPairs.history[p];
+            if (a > b) h = {-h.tangential, -h.rolling};
+            out.push_back({std::min(a, b), std::max(a, b), h});
+        }
+    }
+    std::sort(out.begin(), out.end(), [](const SavedContact& x, const SavedContact& y) {
+        return canonicalKey(x.idA, x.idB) < canonicalKey(y.idA, y.idB);
+    });
+    return out;
+}
+
+void World::rebuildNeighbors(bool allowReorder)
+{
+    const auto saved = savedContacts();
+    if (allowReorder && settings.reorderInterval > 0 && profile.neighborBuilds % settings.reorderInterval == 0)
+        reorder();
+    mPairs.referencePosition = particles.position;
+    buildPairList();
+    restoreHistory(saved);
+    ++profile.neighborBuilds;
+}
+
+namespace {
+
+/// A uniform grid of cubic cells over the bounding box of the positions, with particles
+/// sorted by cell (counting sort). Cell size >= the largest possible cut-off distance, so a
+/// pair within the cut-off lies in the same or adjacent cells.
+struct CellGrid {
+    Vec3 origin;
+    double cell = 1.0;
+    std::int64_t nx = 1, ny = 1, nz = 1;
+    std::vector<std::uint32_t> start; // ncell + 1
+    std::vector<std::uint32_t> items;
+    std::vector<std::uint32_t> cellOf;
+
+    CellGrid(const std::vector<Vec3>& x, double cellSize)
+    {
+        const std::size_t n = x.size();
+        Vec3 lo = x[0], hi = x[0];
+        for (const Vec3& p : x) {
+            lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
+            hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
+        }
+        origin = lo;
+        cell = cellSize;
+        // A few stray particles far away must not make the grid huge: cap the cell count.
+        const double maxCells = 8.0 * double(n) + 64.0;
+        for (;;) {
+            nx = std::int64_t((hi.x - lo.x) / cell) + 1;
+            ny = std::int64_t((hi.y - lo.y) / cell) + 1;
+            nz = std::int64_t((hi.z - lo.z) / cell) + 1;
+            if (double(nx) * double(ny) * double(nz) <= maxCells) break;
+            cell *= 1.5;
+        }
+        const std::size_t ncell = std::size_t(nx * ny * nz);
+        cellOf.resize(n);
+        start.assign(ncell + 1, 0);
+        for (std::size_t i = 0; i < n; ++i) {
+            cellOf[i] = std::uint32_t(linear(coord(x[i].x - origin.x, nx), coord(x[i].y - origin.y, ny),
+                                             coord(x[i].z - origin.z, nz)));
+            ++start[cellOf[i] + 1];
+        }
+        std::partial_sum(start.begin(), start.end(), start.begin());
+        items.resize(n);
+        std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+        for (std::size_t i = 0; i < n; ++i) items[fill[cellOf[i]]++] = std::uint32_t(i);
+    }
+    std::int64_t coord(double d, std::int64_t count) const
+    {
+        return std::clamp<std::int64_t>(std::int64_t(d / cell), 0, count - 1);
+    }
+    std::int64_t linear(std::int64_t ix, std::int64_t iy, std::int64_t iz) const { return (iz * ny + iy) * nx + ix; }
+
+    /// Calls f(j) for every particle in the 27 cells around particle i's cell.
+    template <class F>
+    void forNeighborCells(std::uint32_t c, F&& f) const
+    {
+        const std::int64_t ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+        for (std::int64_t dz = -1; dz <= 1; ++dz) {
+            const std::int64_t z = iz + dz;
+            if (z < 0 || z >= nz) continue;
+            for (std::int64_t dy = -1; dy <= 1; ++dy) {
+                const std::int64_t y = iy + dy;
+                if (y < 0 || y >= ny) continue;
+                for (std::int64_t dx = -1; dx <= 1; ++dx) {
+                    const std::int64_t xx = ix + dx;
+                    if (xx < 0 || xx >= nx) continue;
+                    const std::int64_t k = linear(xx, y, z);
+                    for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) f(items[q]);
+                }
+            }
+        }
+    }
+};
+
+std::uint64_t spreadBits(std::uint64_t v) // 21 bits -> every third bit
+{
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+}
+
+} // namespace
+
+void World::reorder()
+{
+    const std::size_t n = particles.size();
+    if (n < 2) return;
+    const double rmax = *std::max_element(particles.radius.begin(), particles.radius.end());
+    const CellGrid grid(particles.position, 2.0 * rmax + settings.skin);
+    std::vector<std::uint64_t> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const Vec3 d = particles.position[i] - grid.origin;
+        key[i] = spreadBits(std::uint64_t(grid.coord(d.x, grid.nx))) |
+                 spreadBits(std::uint64_t(grid.coord(d.y, grid.ny))) << 1 |
+                 spreadBits(std::uint64_t(grid.coord(d.z, grid.nz))) << 2;
+    }
+    std::vector<std::uint32_t> order(n);
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+        return key[a] != key[b] ? key[a] < key[b] : particles.id[a] < particles.id[b];
+    });
+    particles.permute(order);
+    for (auto& c : mWallContacts) c.permute(order);
+}
+
+void World::buildPairList()
+{
+    const std::size_t n = particles.size();
+    PairList& L = mPairs;
+    L.offset.assign(n + 1, 0);
+    L.partner.clear();
+    if (n == 0) {
+        L.revOffset.assign(1, 0);
+        L.revPair.clear();
+        return;
+    }
+    const auto& x = L.referencePosition;
+    const auto& r = particles.radius;
+    const double skin = settings.skin;
+    const double rmax = *std::max_element(r.begin(), r.end());
+    const CellGrid grid(x, 2.0 * rmax + skin);
+
+    auto visit = [&](std::size_t i, auto&& emit) {
+        grid.forNeighborCells(grid.cellOf[i], [&](std::uint32_t j) {
+            if (j <= i) return;
+            const double cut = r[i] + r[j] + skin;
+            if (norm2(x[i] - x[j]) < cut * cut) emit(j);
+        });
+    };
+    std::vector<std::uint32_t> count(n);
+    forEachIndex(n, [&](std::size_t i) {
+        std::uint32_t c = 0;
+        visit(i, [&](std::uint32_t) { ++c; });
+        count[i] = c;
+    });
+    for (std::size_t i = 0; i < n; ++i) L.offset[i + 1] = L.offset[i] + count[i];
+    L.partner.resize(L.offset[n]);
+    forEachIndex(n, [&](std::size_t i) {
+        std::uint32_t* out = L.partner.data() + L.offset[i];
+        std::uint32_t* p = out;
+        visit(i, [&](std::uint32_t j) { *p++ = j; });
+        std::sort(out, p); // canonical order, independent of the cell scan
+    });
+
+    const std::size_t np = L.partner.size();
+    L.revOffset.assign(n + 1, 0);
+    for (std::size_t p = 0; p < np; ++p) ++L.revOffset[L.partner[p] + 1];
+    std::partial_sum(L.revOffset.begin(), L.revOffset.end(), L.revOffset.begin());
+    L.revPair.resize(np);
+    std::vector<std::uint32_t> fill(L.revOffset.begin(), L.revOffset.end() - 1);
+    for (std::size_t p = 0; p < np; ++p) L.revPair[fill[L.partner[p]]++] = std::uint32_t(p);
+
+    L.history.assign(np, {});
+    L.force.assign(np, {});
+    L.torqueFirst.assign(np, {});
+    L.torqueSecond.assign(np, {});
+    L.overlap.assign(np, 0.0);
+    L.normalForce.assign(np, 0.0);
+}
+
+void World::restoreHistory(const std::vector<SavedContact>& saved)
+{
+    if (saved.empty()) return;
+    const std::size_t n = particles.size();
+    forEachIndex(n, [&](std::size_t i) {
+        for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p) {
+            const ParticleId a = particles.id[i], b = particles.id[mPairs.partner[p]];
+            const std::uint64_t k = canonicalKey(a, b);
+            auto it = std::lower_bound(saved.begin(), saved.end(), k, [](const SavedContact& s, std::uint64_t key) {
+                return canonicalKey(s.idA, s.idB) < key;
+            });
+            if (it == saved.end() || canonicalKey(it->idA, it->idB) != k) continue;
+            const ContactHistory& h = it->history;
+            mPairs.history[p] = a < b ? h : ContactHistory{-h.tangential, -h.rolling};
+            // Touching at the last evaluation: keep it so, for saved contacts and counts.
+            mPairs.overlap[p] = std::numeric_limits<double>::min();
+        }
+    });
+}
+
+// ---------------------------------------------------------------------------------------------
+// Forces
+
+namespace {
+
+template <NormalLaw N, NormalDamping D, RollingLaw R>
+void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model,
+                double dt)
+{
+    forEachIndex(P.size(), [&](std::size_t i) {
+        const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.omega[i];
+        const double ri = P.radius[i], mi = P.mass[i];
+        for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
+            const std::uint32_t j = L.partner[p];
+            const Vec3 d = xi - P.position[j];
+            const double rsum = ri + P.radius[j];
+            const double dist2 = norm2(d);
+            if (dist2 >= rsum * rsum) {
+                L.history[p] = {};
+                L.force[p] = L.torqueFirst[p] = L.torqueSecond[p] = {};
+                L.overlap[p] = L.normalForce[p] = 0.0;
+                continue;
+            }
+            const double rj = P.radius[j], mj = P.mass[j];
+            const double dist = std::sqrt(dist2);
+            const Vec3 n = d * (1.0 / dist);
+            const double delta = rsum - dist;
+            // Branch lengths to the centre of the contact area: they add up to the distance,
+            // which keeps the angular momentum exact.
+            const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
+            const Vec3 wj = P.omega[j];
+            ContactGeometry g;
+            g.overlap = delta;
+            g.normal = n;
+            g.vRel = vi - P.velocity[j] - cross(ai * wi + aj * wj, n);
+            g.omegaRel = wi - wj;
+            g.rEff = ri * rj / rsum;
+            g.mEff = mi * mj / (mi + mj);
+            const double ii = 1.4 * mi * ri * ri, ij = 1.4 * mj * rj * rj;
+            g.rollInertia = ii * ij / (ii + ij);
+            const ContactForce f =
+                evaluateContact<N, D, R>(model, coeff(P.material[i], P.material[j]), g, L.history[p], dt);
+            const Vec3 nxf = cross(n, f.force);
+            L.force[p] = f.force;
+            L.torqueFirst[p] = -ai * nxf + f.rollingTorque;
+            L.torqueSecond[p] = -aj * nxf - f.rollingTorque;
+            L.overlap[p] = delta;
+            L.normalForce[p] = f.normalForce;
+        }
+    });
+}
+
+template <NormalLaw N, NormalDamping D, RollingLaw R>
+std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique_ptr<Wall>>& walls,
+                                 std::vector<WallContactColumn>& cols, const CoefficientTable& coeff,
+                                 const ContactModel& model, double dt)
+{
+    const std::size_t nw = walls.size();
+    using Loads = std::vector<WallLoad>;
+    return tbb::parallel_deterministic_reduce(
+        tbb::blocked_range<std::size_t>(0, P.size(), kGrain), Loads(nw),
+        [&](const tbb::blocked_range<std::size_t>& range, Loads loads) {
+            for (std::size_t i = range.begin(); i != range.end(); ++i) {
+                for (std::size_t w = 0; w < nw; ++w) {
+                    WallContactColumn& c = cols[w];
+                    double delta;
+                    Vec3 n;
+                    if (!walls[w]->touch(P.position[i], P.radius[i], delta, n)) {
+                        c.history[i] = {};
+                        c.force[i] = {};
+                        c.overlap[i] = c.normalForce[i] = 0.0;
+                        continue;
+                    }
+                    // The contact area of a rigid wall lies on the wall's surface.
+                    const double a = P.radius[i] - delta;
+                    ContactGeometry g;
+                    g.overlap = delta;
+                    g.normal = n;
+                    g.vRel = P.velocity[i] - cross(a * P.omega[i], n);
+                    g.omegaRel = P.omega[i];
+                    g.rEff = P.radius[i];
+                    g.mEff = P.mass[i];
+                    g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
+                    const ContactForce f = evaluateContact<N, D, R>(
+                        model, coeff(P.material[i], walls[w]->material()), g, c.history[i], dt);
+                    P.force[i] += f.force;
+                    P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
+                    c.force[i] = f.force;
+                    c.overlap[i] = delta;
+                    c.normalForce[i] = f.normalForce;
+                    c.normal[i] = n;
+                    WallLoad& l = loads[w];
+                    const Vec3 fnVec = f.normalForce * n;
+                    l.normal -= fnVec;
+                    l.tangential -= f.force - fnVec;
+                    l.normalMagnitude += f.normalForce;
+                    ++l.contacts;
+                }
+            }
+            return loads;
+        },
+        [](Loads a, const Loads& b) {
+            for (std::size_t w = 0; w < a.size(); ++w) {
+                a[w].normal += b[w].normal;
+                a[w].tangential += b[w].tangential;
+                a[w].normalMagnitude += b[w].normalMagnitude;
+                a[w].contacts += b[w].contacts;
+            }
+            return a;
+        });
+}
+
+/// Calls f.template operator()<N, D, R>() with the model's parts as compile-time values.
+template <class F>
+void dispatch(const ContactModel& m, F&& f)
+{
+    auto withRolling = [&]<NormalLaw N, NormalDamping D>() {
+        switch (m.rolling) {
+        case RollingLaw::None: f.template operator()<N, D, RollingLaw::None>(); break;
+        case RollingLaw::ConstantTorque: f.template operator()<N, D, RollingLaw::ConstantTorque>(); break;
+        case RollingLaw::SpringDashpot: f.template operator()<N, D, RollingLaw::SpringDashpot>(); break;
+        }
+    };
+    if (m.normal == NormalLaw::Linear)
+        withRolling.template operator()<NormalLaw::Linear, NormalDamping::Viscoelastic>();
+    else if (m.damping == NormalDamping::NonAttractive)
+        withRolling.template operator()<NormalLaw::Hertz, NormalDamping::NonAttractive>();
+    else
+        withRolling.template operator()<NormalLaw::Hertz, NormalDamping::Viscoelastic>();
+}
+
+} // namespace
+
+void World::computeForces()
+{
+    auto t0 = Clock::now();
+    const std::size_t n = particles.size();
+    std::fill(particles.force.begin(), particles.force.end(), Vec3{});
+    std::fill(particles.torque.begin(), particles.torque.end(), Vec3{});
+    for (auto& p : plugins)
+        if (p->forcePhase() == ForcePhase::Body) p->addForces(*this);
+    profile.seconds[Profile::Plugins] += secondsSince(t0);
+
+    t0 = Clock::now();
+    const double dt = settings.dt;
+    dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
+        pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt);
+    });
+    forEachIndex(n, [&](std::size_t i) {
+        Vec3 f = particles.force[i], t = particles.torque[i];
+        for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p) {
+            f += mPairs.force[p];
+            t += mPairs.torqueFirst[p];
+        }
+        for (std::uint32_t q = mPairs.revOffset[i]; q < mPairs.revOffset[i + 1]; ++q) {
+            const std::uint32_t p = mPairs.revPair[q];
+            f -= mPairs.force[p];
+            t += mPairs.torqueSecond[p];
+        }
+        particles.force[i] = f;
+        particles.torque[i] = t;
+    });
+    profile.seconds[Profile::Contacts] += secondsSince(t0);
+
+    t0 = Clock::now();
+    if (!walls.empty()) {
+        dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
+            mWallLoads = wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt);
+        });
+    }
+    profile.seconds[Profile::Walls] += secondsSince(t0);
+
+    t0 = Clock::now();
+    for (auto& p : plugins)
+        if (p->forcePhase() == ForcePhase::AfterContacts) p->addForces(*this);
+    profile.seconds[Profile::Plugins] += secondsSince(t0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Integration (velocity Verlet, translation and rotation)
+
+void World::firstHalfKick(double& maxDisplacement2)
+{
+    const double dt = settings.dt, h = 0.5 * settings.dt;
+    auto& P = particles;
+    const auto& ref = mPairs.referencePosition;
+    maxDisplacement2 = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, P.size(), kGrain), 0.0,
+        [&](const tbb::blocked_range<std::size_t>& r, double m) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                if (P.flags[i] & kFlagFixed) continue;
+                P.velocity[i] += (h * P.invMass[i]) * P.force[i];
+                P.position[i] += dt * P.velocity[i];
+                P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
+                m = std::max(m, norm2(P.position[i] - ref[i]));
+            }
+            return m;
+        },
+        [](double a, double b) { return std::max(a, b); }); // max is exact: order-independent
+}
+
+bool World::secondHalfKick()
+{
+    const double h = 0.5 * settings.dt;
+    auto& P = particles;
+    const bool finite = tbb::parallel_reduce(
+        tbb::blocked_range<std::size_t>(0, P.size(), kGrain), true,
+        [&](const tbb::blocked_range<std::size_t>& r, bool ok) {
+            for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                if (!(P.flags[i] & kFlagFixed)) {
+                    P.velocity[i] += (h * P.invMass[i]) * P.force[i];
+                    P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
+                }
+                ok = ok && isFinite(P.velocity[i]) && isFinite(P.omega[i]) && isFinite(P.position[i]);
+            }
+            return ok;
+        },
+        [](bool a, bool b) { return a && b; });
+    return finite;
+}
+
+bool World::advance()
+{
+    auto t0 = Clock::now();
+    double maxDisplacement2 = 0.0;
+    firstHalfKick(maxDisplacement2);
+    profile.seconds[Profile::Integrate] += secondsSince(t0);
+
+    const double halfSkin = 0.5 * settings.skin;
+    if (maxDisplacement2 > halfSkin * halfSkin) {
+        t0 = Clock::now();
+        rebuildNeighbors(true);
+        profile.seconds[Profile::Neighbors] += secondsSince(t0);
+    }
+
+    computeForces();
+
+    t0 = Clock::now();
+    const bool finite = secondHalfKick();
+    profile.seconds[Profile::Integrate] += secondsSince(t0);
+    time += settings.dt;
+    ++step;
+    if (!finite) {
+        mFailure = "the state became non-finite at step " + std::to_string(step) + ": " + diagnose();
+        return false;
+    }
+    t0 = Clock::now();
+    for (auto& p : plugins) p->afterStep(*this);
+    profile.seconds[Profile::Plugins] += secondsSince(t0);
+    return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Diagnostics
+
+double World::kineticEnergy() const
+{
+    const auto& P = particles;
+    return deterministicSum<double>(P.size(), [&](std::size_t i) {
+        const double inertia = 0.4 * P.mass[i] * P.radius[i] * P.radius[i];
+        return 0.5 * P.mass[i] * norm2(P.velocity[i]) + 0.5 * inertia * norm2(P.omega[i]);
+    });
+}
+
+Vec3 World::momentum() const
+{
+    const auto& P = particles;
+    return deterministicSum<Vec3>(P.size(), [&](std::size_t i) { return P.mass[i] * P.velocity[i]; });
+}
+
+Vec3 World::angularMomentum() const
+{
+    const auto& P = particles;
+    return deterministicSum<Vec3>(P.size(), [&](std::size_t i) {
+        const double inertia = 0.4 * P.mass[i] * P.radius[i] * P.radius[i];
+        return P.mass[i] * cross(P.position[i], P.velocity[i]) + inertia * P.omega[i];
+    });
+}
+
+std::size_t World::touchingPairs() const
+{
+    return std::size_t(std::count_if(mPairs.overlap.begin(), mPairs.overlap.end(), [](double d) { return d > 0.0; }));
+}
+
+double World::maxOverlapRatio() const
+{
+    double worst = 0.0;
+    const std::size_t n = particles.size();
+    for (std::size_t i = 0; i + 1 < mPairs.offset.size(); ++i)
+        for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p)
+            if (mPairs.overlap[p] > 0.0) {
+                const double dmin = 2.0 * std::min(particles.radius[i], particles.radius[mPairs.partner[p]]);
+                worst = std::max(worst, mPairs.overlap[p] / dmin);
+            }
+    for (const auto& c : mWallContacts)
+        for (std::size_t i = 0; i < n && i < c.overlap.size(); ++i)
+            worst = std::max(worst, c.overlap[i] / (2.0 * particles.radius[i]));
+    return worst;
+}
+
+std::uint64_t World::stateHash() const
+{
+    std::uint64_t h = 1469598103934665603ULL;
+    auto mix = [&](const void* data, std::size_t bytes) {
+        const auto* b = static_cast<const unsigned char*>(data);
+        for (std::size_t k = 0; k < bytes; ++k) h = (h ^ b[k]) * 1099511628211ULL;
+    };
+    for (std::uint32_t i : particles.indexById()) {
+        if (i == UINT32_MAX) continue;
+        mix(&particles.position[i], sizeof(Vec3));
+        mix(&particles.velocity[i], sizeof(Vec3));
+        mix(&particles.omega[i], sizeof(Vec3));
+    }
+    return h;
+}
+
+std::string World::diagnose() const
+{
+    std::ostringstream s;
+    const auto& P = particles;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (!isFinite(P.position[i]) || !isFinite(P.velocity[i]) || !isFinite(P.omega[i])) {
+            s << "particle id " << P.id[i] << " has a non-finite state; ";
+            break;
+        }
+    }
+    double worst = 0.0;
+    std::string where = "no contact";
+    for (std::size_t i = 0; i + 1 < mPairs.offset.size(); ++i)
+        for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p) {
+            const std::uint32_t j = mPairs.partner[p];
+            const double ratio = mPairs.overlap[p] / (2.0 * std::min(P.radius[i], P.radius[j]));
+            if (ratio > worst || std::isnan(mPairs.overlap[p])) {
+                worst = ratio;
+                std::ostringstream w;
+                w << "particles " << P.id[i] << " and " << P.id[j] << " (overlap " << mPairs.overlap[p] << " m, "
+                  << 100.0 * ratio << " % of the smaller diameter, normal force " << mPairs.normalForce[p] << " N)";
+                where = w.str();
+            }
+        }
+    for (std::size_t w = 0; w < mWallContacts.size(); ++w)
+        for (std::size_t i = 0; i < P.size() && i < mWallContacts[w].overlap.size(); ++i) {
+            const double ratio = mWallContacts[w].overlap[i] / (2.0 * P.radius[i]);
+            if (ratio > worst) {
+                worst = ratio;
+                std::ostringstream o;
+                o << "particle " << P.id[i] << " and wall " << w << " (overlap " << mWallContacts[w].overlap[i]
+                  << " m, " << 100.0 * ratio << " % of its diameter)";
+                where = o.str();
+            }
+        }
+    s << "largest overlap: " << where;
+    return s.str();
+}
+
+} // namespace pellet

@@ -1,0 +1,189 @@
+#include "pellet/plugins/checkpoint.hpp"
+
+#include "builtin_parts.hpp"
+#include "h5.hpp"
+
+#include "pellet/plugins/builtin.hpp"
+
+#include <cmath>
+
+namespace pellet {
+
+namespace {
+
+constexpr std::uint32_t kCheckpointFormat = 1;
+
+std::vector<std::uint16_t> widen(const std::vector<std::uint8_t>& v) { return {v.begin(), v.end()}; }
+
+} // namespace
+
+void writeCheckpoint(const World& w, const std::filesystem::path& path)
+{
+    const auto tmp = path.string() + ".writing";
+    {
+        auto f = h5::createFile(tmp);
+        auto s = h5::createGroup(f, "state");
+        h5::attribute(s, "format", kCheckpointFormat);
+        h5::attribute(s, "version", std::string(pelletVersion()));
+        h5::attribute(s, "time", w.time);
+        h5::attribute(s, "step", std::uint64_t(w.step));
+        h5::attribute(s, "dt", w.settings.dt);
+        h5::attribute(s, "stage", std::uint64_t(w.run.stage));
+        h5::attribute(s, "stage_start_step", std::uint64_t(w.run.stageStartStep));
+        h5::attribute(s, "neighbor_builds", std::uint64_t(w.profile.neighborBuilds));
+        h5::attribute(s, "next_id", std::uint64_t(w.particles.nextId));
+        h5::attribute(s, "materials", std::uint64_t(w.materials.size()));
+        h5::attribute(s, "walls", std::uint64_t(w.walls.size()));
+        const auto& P = w.particles;
+        h5::write(s, "position", P.position);
+        h5::write(s, "velocity", P.velocity);
+        h5::write(s, "omega", P.omega);
+        h5::write(s, "force", P.force);
+        h5::write(s, "torque", P.torque);
+        h5::write(s, "radius", P.radius);
+        h5::write(s, "mass", P.mass);
+        h5::write(s, "inv_mass", P.invMass);
+        h5::write(s, "inv_inertia", P.invInertia);
+        h5::write(s, "id", P.id);
+        h5::write(s, "material", P.material);
+        h5::write(s, "flags", widen(P.flags));
+        h5::write(s, "reference_position", w.pairs().referencePosition);
+
+        const auto saved = w.savedContacts();
+        std::vector<std::uint32_t> a, b;
+        std::vector<Vec3> t, r;
+        for (const auto& c : saved) {
+            a.push_back(c.idA);
+            b.push_back(c.idB);
+            t.push_back(c.history.tangential);
+            r.push_back(c.history.rolling);
+        }
+        auto c = h5::createGroup(f, "contacts");
+        h5::write(c, "id_a", a);
+        h5::write(c, "id_b", b);
+        h5::write(c, "tangential", t);
+        h5::write(c, "rolling", r);
+        auto wg = h5::createGroup(f, "wall_contacts");
+        for (std::size_t k = 0; k < w.wallContacts().size(); ++k) {
+            const auto& col = w.wallContacts()[k];
+            std::vector<Vec3> wt(col.history.size()), wr(col.history.size());
+            for (std::size_t i = 0; i < col.history.size(); ++i) {
+                wt[i] = col.history[i].tangential;
+                wr[i] = col.history[i].rolling;
+            }
+            auto g = h5::createGroup(wg, std::to_string(k));
+            h5::write(g, "tangential", wt);
+            h5::write(g, "rolling", wr);
+        }
+        H5Fflush(f, H5F_SCOPE_GLOBAL);
+    }
+    std::filesystem::rename(tmp, path);
+}
+
+RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
+{
+    if (!std::filesystem::is_regular_file(path)) throw std::runtime_error("no checkpoint file " + path.string());
+    auto f = h5::openFile(path.string());
+    if (!h5::exists(f, "state")) throw std::runtime_error(path.string() + " is not a pellet checkpoint (no /state)");
+    auto s = h5::openGroup(f, "state");
+    if (h5::readAttribute<std::uint32_t>(s, "format") != kCheckpointFormat)
+        throw std::runtime_error(path.string() + ": unsupported checkpoint format");
+    if (h5::readAttribute<std::uint64_t>(s, "materials") != w.materials.size() ||
+        h5::readAttribute<std::uint64_t>(s, "walls") != w.walls.size())
+        throw std::runtime_error(path.string() + " was written by a scene with other materials or walls");
+    ParticleStore& P = w.particles;
+    P = ParticleStore{};
+    P.position = h5::readVec3(s, "position");
+    P.velocity = h5::readVec3(s, "velocity");
+    P.omega = h5::readVec3(s, "omega");
+    P.force = h5::readVec3(s, "force");
+    P.torque = h5::readVec3(s, "torque");
+    P.radius = h5::read<double>(s, "radius");
+    P.mass = h5::read<double>(s, "mass");
+    P.invMass = h5::read<double>(s, "inv_mass");
+    P.invInertia = h5::read<double>(s, "inv_inertia");
+    P.id = h5::read<std::uint32_t>(s, "id");
+    P.material = h5::read<std::uint16_t>(s, "material");
+    const auto flags = h5::read<std::uint16_t>(s, "flags");
+    P.flags.assign(flags.begin(), flags.end());
+    P.nextId = ParticleId(h5::readAttribute<std::uint64_t>(s, "next_id"));
+    const std::size_t n = P.position.size();
+    for (std::size_t len : {P.velocity.size(), P.omega.size(), P.force.size(), P.torque.size(), P.radius.size(),
+                            P.mass.size(), P.invMass.size(), P.invInertia.size(), P.id.size(), P.material.size(),
+                            P.flags.size()})
+        if (len != n) throw std::runtime_error(path.string() + ": particle columns of different lengths");
+    for (auto m : P.material)
+        if (m >= w.materials.size()) throw std::runtime_error(path.string() + ": material index out of range");
+
+    w.time = h5::readAttribute<double>(s, "time");
+    w.step = h5::readAttribute<std::uint64_t>(s, "step");
+    w.run.stage = h5::readAttribute<std::uint64_t>(s, "stage");
+    w.run.stageStartStep = h5::readAttribute<std::uint64_t>(s, "stage_start_step");
+
+    auto c = h5::openGroup(f, "contacts");
+    const auto a = h5::read<std::uint32_t>(c, "id_a"), b = h5::read<std::uint32_t>(c, "id_b");
+    const auto t = h5::readVec3(c, "tangential"), rolling = h5::readVec3(c, "rolling");
+    std::vector<SavedContact> saved(a.size());
+    for (std::size_t k = 0; k < a.size(); ++k) saved[k] = {a[k], b[k], {t[k], rolling[k]}};
+    auto wg = h5::openGroup(f, "wall_contacts");
+    for (std::size_t k = 0; k < w.walls.size(); ++k) {
+        auto g = h5::openGroup(wg, std::to_string(k));
+        const auto wt = h5::readVec3(g, "tangential"), wr = h5::readVec3(g, "rolling");
+        if (wt.size() != n || wr.size() != n) throw std::runtime_error(path.string() + ": wall history size mismatch");
+        auto& hist = w.wallContactHistory(k);
+        for (std::size_t i = 0; i < n; ++i) hist[i] = {wt[i], wr[i]};
+    }
+    RestoredState r;
+    r.dt = h5::readAttribute<double>(s, "dt");
+    r.referencePositions = h5::readVec3(s, "reference_position");
+    if (r.referencePositions.size() != n) throw std::runtime_error(path.string() + ": reference positions size mismatch");
+    r.contacts = std::move(saved);
+    r.neighborBuilds = h5::readAttribute<std::uint64_t>(s, "neighbor_builds");
+    return r;
+}
+
+namespace {
+
+/// Writes a checkpoint every so many steps (atomically, see writeCheckpoint).
+class Checkpointer final : public Plugin {
+public:
+    Checkpointer(std::filesystem::path path, double interval) : mPath(std::move(path)), mInterval(interval) {}
+    std::string_view name() const override { return "checkpoint"; }
+    void start(World& w) override
+    {
+        mEvery = std::max<std::uint64_t>(1, std::uint64_t(std::llround(mInterval / w.settings.dt)));
+    }
+    void afterStep(World& w) override
+    {
+        if (w.step % mEvery == 0) writeCheckpoint(w, mPath);
+    }
+
+private:
+    std::filesystem::path mPath;
+    double mInterval;
+    std::uint64_t mEvery = 1;
+};
+
+} // namespace
+
+void registerCheckpoint(Registry& r)
+{
+    r.plugins[PluginKind::Checkpoint].add(
+        {"hdf5",
+         "the whole state every so often, for `pellet run --restart FILE`",
+         {realParam("interval", "s", "simulated time between checkpoints", std::nullopt, 0.0, 1e30, true),
+          stringParam("file", "checkpoint file; default: the output's name with .checkpoint.h5", std::string{})},
+         [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
+             std::filesystem::path path = p.string("file");
+             if (path.empty()) {
+                 path = ctx.outputPath;
+                 path.replace_extension(".checkpoint.h5");
+             } else if (path.is_relative()) {
+                 path = ctx.outputPath.parent_path() / path;
+             }
+             checkWritable(path, "file");
+             return std::make_unique<Checkpointer>(path, p.real("interval"));
+         }});
+}
+
+} // namespace pellet

@@ -1,0 +1,292 @@
+// HDF5 output: snapshots of the particle columns and contact lists, time series of global
+// quantities and wall loads, the scene text and version, and an XDMF sidecar for ParaView.
+// The file is written as NAME.partial and renamed to NAME only when the run completed, so a
+// file under its final name is always whole. Layout: docs/output.md.
+
+#include "builtin_parts.hpp"
+#include "h5.hpp"
+
+#include "pellet/engine/world.hpp"
+#include "pellet/plugins/builtin.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <sstream>
+
+namespace pellet {
+
+namespace {
+
+struct Sample {
+    double time, kineticEnergy, maxOverlapRatio;
+    std::uint64_t step, contacts, wallContacts;
+    std::vector<WallLoad> loads;
+};
+
+struct SnapshotInfo {
+    std::string group;
+    double time;
+    std::size_t particles;
+};
+
+class Hdf5Output final : public Plugin {
+public:
+    Hdf5Output(std::filesystem::path path, std::string sceneText, double snapshotInterval, double seriesInterval,
+               bool contacts)
+        : mPath(std::move(path)), mSceneText(std::move(sceneText)), mSnapshotInterval(snapshotInterval),
+          mSeriesInterval(seriesInterval), mContacts(contacts)
+    {
+    }
+    std::string_view name() const override { return "hdf5 output"; }
+
+    void setup(World& w, bool restarting) override
+    {
+        std::filesystem::remove(mPath); // an older complete file must not pass for this run's
+        mFile = h5::createFile(partialPath().string());
+        auto meta = h5::createGroup(mFile, "pellet");
+        h5::attribute(meta, "version", std::string(pelletVersion()));
+        h5::attribute(meta, "restarted", std::uint8_t(restarting));
+        auto scene = h5::createGroup(mFile, "scene");
+        h5::attribute(scene, "text", mSceneText);
+        writeWalls(w);
+        h5::createGroup(mFile, "snapshots");
+    }
+
+    void start(World& w) override
+    {
+        mSnapshotEvery = std::max<std::uint64_t>(1, std::uint64_t(std::llround(mSnapshotInterval / w.settings.dt)));
+        mSeriesEvery = std::max<std::uint64_t>(1, std::uint64_t(std::llround(mSeriesInterval / w.settings.dt)));
+        h5::attribute(h5::openGroup(mFile, "pellet"), "dt", w.settings.dt);
+        sample(w);
+        snapshot(w);
+    }
+
+    void afterStep(World& w) override
+    {
+        if (w.step % mSeriesEvery == 0) sample(w);
+        if (w.step % mSnapshotEvery == 0) snapshot(w);
+    }
+
+    void finish(World& w, RunStatus status) override
+    {
+        if (mFile.id() < 0) return;
+        if (mSnapshots.empty() || mLastSnapshotStep != w.step) snapshot(w);
+        if (mSeries.empty() || mSeries.back().step != w.step) sample(w);
+        writeSeries(w.walls.size());
+        auto meta = h5::openGroup(mFile, "pellet");
+        h5::attribute(meta, "status", std::string(status == RunStatus::Completed ? "completed"
+                                                  : status == RunStatus::Failed  ? "failed"
+                                                                                 : "interrupted"));
+        if (w.failure()) h5::attribute(meta, "failure", *w.failure());
+        if (status == RunStatus::Completed) h5::attribute(meta, "complete", std::uint8_t(1));
+        meta.reset();
+        H5Fflush(mFile, H5F_SCOPE_GLOBAL);
+        mFile.reset();
+        if (status == RunStatus::Completed) {
+            std::filesystem::rename(partialPath(), mPath);
+            writeXdmf();
+        }
+    }
+
+private:
+    std::filesystem::path partialPath() const { return mPath.string() + ".partial"; }
+
+    void writeWalls(const World& w)
+    {
+        auto g = h5::createGroup(mFile, "walls");
+        h5::attribute(g, "count", std::uint64_t(w.walls.size()));
+        for (std::size_t k = 0; k < w.walls.size(); ++k) {
+            auto wg = h5::createGroup(g, std::to_string(k));
+            const Wall& wall = *w.walls[k];
+            h5::attribute(wg, "description", wall.describe());
+            h5::attribute(wg, "material", w.materials[wall.material()].name);
+            if (auto* p = dynamic_cast<const PlaneWall*>(&wall)) {
+                h5::attribute(wg, "type", std::string("plane"));
+                h5::attribute(wg, "point", p->point());
+                h5::attribute(wg, "normal", p->normal());
+            } else if (auto* c = dynamic_cast<const CylinderWall*>(&wall)) {
+                h5::attribute(wg, "type", std::string("cylinder"));
+                h5::attribute(wg, "axis_point", c->axisPoint());
+                h5::attribute(wg, "axis", c->axis());
+                h5::attribute(wg, "radius", c->radius());
+            }
+        }
+    }
+
+    void sample(const World& w)
+    {
+        Sample s{w.time, w.kineticEnergy(), w.maxOverlapRatio(), w.step, w.touchingPairs(), 0, w.wallLoads()};
+        for (const auto& l : s.loads) s.wallContacts += l.contacts;
+        mSeries.push_back(std::move(s));
+    }
+
+    void snapshot(const World& w)
+    {
+        std::ostringstream name;
+        name << std::setw(6) << std::setfill('0') << mSnapshots.size();
+        auto g = h5::createGroup(h5::openGroup(mFile, "snapshots"), name.str());
+        h5::attribute(g, "time", w.time);
+        h5::attribute(g, "step", std::uint64_t(w.step));
+        const auto& P = w.particles;
+        h5::write(g, "id", P.id);
+        h5::write(g, "position", P.position);
+        h5::write(g, "velocity", P.velocity);
+        h5::write(g, "omega", P.omega);
+        h5::write(g, "force", P.force);
+        h5::write(g, "radius", P.radius);
+        h5::write(g, "mass", P.mass);
+        h5::write(g, "material", P.material);
+        if (mContacts) writeContacts(g, w);
+        mSnapshots.push_back({name.str(), w.time, P.size()});
+        mLastSnapshotStep = w.step;
+    }
+
+    static void writeContacts(hid_t g, const World& w)
+    {
+        const auto& L = w.pairs();
+        const auto& P = w.particles;
+        std::vector<std::uint32_t> a, b;
+        std::vector<Vec3> f, n;
+        std::vector<double> fn, overlap;
+        for (std::size_t i = 0; i + 1 < L.offset.size(); ++i)
+            for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
+                if (L.overlap[p] <= 0.0) continue;
+                const std::uint32_t j = L.partner[p];
+                a.push_back(P.id[i]);
+                b.push_back(P.id[j]);
+                f.push_back(L.force[p]);
+                const Vec3 d = P.position[i] - P.position[j];
+                n.push_back(d * (1.0 / norm(d)));
+                fn.push_back(L.normalForce[p]);
+                overlap.push_back(L.overlap[p]);
+            }
+        auto pp = h5::createGroup(g, "contacts");
+        h5::write(pp, "id_a", a);
+        h5::write(pp, "id_b", b);
+        h5::write(pp, "force", f); // on a, by b
+        h5::write(pp, "normal", n); // from b to a
+        h5::write(pp, "normal_force", fn);
+        h5::write(pp, "overlap", overlap);
+
+        std::vector<std::uint32_t> id, wall;
+        f.clear(), n.clear(), fn.clear(), overlap.clear();
+        for (std::size_t k = 0; k < w.wallContacts().size(); ++k) {
+            const auto& c = w.wallContacts()[k];
+            for (std::size_t i = 0; i < P.size(); ++i) {
+                if (c.overlap[i] <= 0.0) continue;
+                id.push_back(P.id[i]);
+                wall.push_back(std::uint32_t(k));
+                f.push_back(c.force[i]);
+                n.push_back(c.normal[i]);
+                fn.push_back(c.normalForce[i]);
+                overlap.push_back(c.overlap[i]);
+            }
+        }
+        auto pw = h5::createGroup(g, "wall_contacts");
+        h5::write(pw, "id", id);
+        h5::write(pw, "wall", wall);
+        h5::write(pw, "force", f); // on the particle, by the wall
+        h5::write(pw, "normal", n); // from the wall to the particle
+        h5::write(pw, "normal_force", fn);
+        h5::write(pw, "overlap", overlap);
+    }
+
+    void writeSeries(std::size_t nw)
+    {
+        auto g = h5::createGroup(mFile, "timeseries");
+        const std::size_t n = mSeries.size();
+        std::vector<double> t(n), ke(n), ov(n), wn(n * nw * 3), wt(n * nw * 3), wm(n * nw);
+        std::vector<std::uint64_t> step(n), c(n), wc(n);
+        for (std::size_t k = 0; k < n; ++k) {
+            const Sample& s = mSeries[k];
+            t[k] = s.time, ke[k] = s.kineticEnergy, ov[k] = s.maxOverlapRatio;
+            step[k] = s.step, c[k] = s.contacts, wc[k] = s.wallContacts;
+            for (std::size_t w = 0; w < nw && w < s.loads.size(); ++w) {
+                for (int d = 0; d < 3; ++d) {
+                    wn[(k * nw + w) * 3 + d] = s.loads[w].normal[d];
+                    wt[(k * nw + w) * 3 + d] = s.loads[w].tangential[d];
+                }
+                wm[k * nw + w] = s.loads[w].normalMagnitude;
+            }
+        }
+        h5::write(g, "time", t);
+        h5::write(g, "step", step);
+        h5::write(g, "kinetic_energy", ke);
+        h5::write(g, "contacts", c);
+        h5::write(g, "wall_contacts", wc);
+        h5::write(g, "max_overlap_ratio", ov);
+        // Loads received by each wall, rows = samples, cols = wall * 3 + component.
+        h5::write(g, "wall_normal_force", wn.data(), n, nw * 3);
+        h5::write(g, "wall_tangential_force", wt.data(), n, nw * 3);
+        h5::write(g, "wall_normal_magnitude", wm.data(), n, nw);
+    }
+
+    void writeXdmf() const
+    {
+        const std::string h5name = mPath.filename().string();
+        std::ofstream x(mPath.string() + ".xdmf");
+        x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
+          << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+        for (const auto& s : mSnapshots) {
+            const std::string at = h5name + ":/snapshots/" + s.group + "/";
+            const std::size_t n = s.particles;
+            x << "   <Grid Name=\"" << s.group << "\">\n    <Time Value=\"" << std::setprecision(17) << s.time << "\"/>\n"
+              << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
+              << "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << n
+              << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at << "position</DataItem></Geometry>\n";
+            auto attr = [&](const char* name, const char* type, const char* dims, const char* num, int prec) {
+                x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">"
+                  << "<DataItem Dimensions=\"" << n << dims << "\" NumberType=\"" << num << "\" Precision=\"" << prec
+                  << "\" Format=\"HDF\">" << at << name << "</DataItem></Attribute>\n";
+            };
+            attr("radius", "Scalar", "", "Float", 8);
+            attr("id", "Scalar", "", "UInt", 4);
+            attr("velocity", "Vector", " 3", "Float", 8);
+            attr("omega", "Vector", " 3", "Float", 8);
+            attr("force", "Vector", " 3", "Float", 8);
+            x << "   </Grid>\n";
+        }
+        x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+    }
+
+    std::filesystem::path mPath;
+    std::string mSceneText;
+    double mSnapshotInterval, mSeriesInterval;
+    bool mContacts;
+    std::uint64_t mSnapshotEvery = 1, mSeriesEvery = 1, mLastSnapshotStep = 0;
+    h5::Handle mFile;
+    std::vector<Sample> mSeries;
+    std::vector<SnapshotInfo> mSnapshots;
+};
+
+} // namespace
+
+void checkWritable(const std::filesystem::path& path, const std::string& key)
+{
+    const auto probe = path.string() + ".partial";
+    std::FILE* f = std::fopen(probe.c_str(), "ab");
+    if (!f) throw ParamError(key, "cannot write the output file '" + path.string() + "' (its folder is missing or not writable)");
+    std::fclose(f);
+    std::filesystem::remove(probe);
+}
+
+void registerHdf5Output(Registry& r)
+{
+    r.plugins[PluginKind::Output].add(
+        {"hdf5",
+         "snapshots, contact lists and time series in one HDF5 file with an XDMF sidecar (docs/output.md)",
+         {stringParam("file", "output file; the command line's --out wins; default: the scene's name with .h5, "
+                              "in the current folder", std::string{}),
+          realParam("snapshot_interval", "s", "simulated time between snapshots", 0.05, 0.0, 1e30, true),
+          realParam("timeseries_interval", "s", "simulated time between time-series samples", 1e-3, 0.0, 1e30, true),
+          boolParam("contacts", "write the contact lists with each snapshot", true)},
+         [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
+             checkWritable(ctx.outputPath, "file");
+             return std::make_unique<Hdf5Output>(ctx.outputPath, ctx.sceneText, p.real("snapshot_interval"),
+                                                 p.real("timeseries_interval"), p.flag("contacts"));
+         }});
+}
+
+} // namespace pellet

@@ -1,0 +1,301 @@
+// The `pellet` command: run, check, info. Exit codes: 0 done, 2 bad input (nothing run,
+// nothing written), 3 the run failed (diagnosis printed, output left as *.partial),
+// 130 interrupted, 1 any other error.
+
+#include "session.hpp"
+
+#include "pellet/plugins/builtin.hpp"
+
+#include <CLI/CLI.hpp>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+
+#include <csignal>
+#include <cstdio>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <sstream>
+
+using namespace pellet;
+
+namespace {
+
+constexpr int kExitBadInput = 2, kExitFailed = 3, kExitInterrupted = 130;
+
+std::string json(const std::string& s)
+{
+    std::string o = "\"";
+    for (char c : s) {
+        if (c == '"' || c == '\\') o += '\\', o += c;
+        else if (c == '\n') o += "\\n";
+        else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
+        else o += c;
+    }
+    return o + "\"";
+}
+
+std::string hex(std::uint64_t h)
+{
+    std::ostringstream s;
+    s << std::hex << std::setw(16) << std::setfill('0') << h;
+    return s.str();
+}
+
+std::string duration(double seconds)
+{
+    std::ostringstream s;
+    if (seconds < 120) s << std::fixed << std::setprecision(0) << seconds << " s";
+    else if (seconds < 7200) s << std::fixed << std::setprecision(1) << seconds / 60 << " min";
+    else s << std::fixed << std::setprecision(1) << seconds / 3600 << " h";
+    return s.str();
+}
+
+void printScales(std::ostream& o, const Scene& sc)
+{
+    const World& w = *sc.world;
+    const auto& s = sc.scales;
+    o << std::setprecision(4);
+    o << "  particles          " << w.particles.size() << " (" << w.materials.size() << " materials, " << w.walls.size()
+      << " walls)\n"
+      << "  contact law        " << (w.contactModel.normal == NormalLaw::Hertz ? "hertz_mindlin" : "linear_spring_dashpot")
+      << "\n"
+      << "  dt                 " << w.settings.dt << " s" << (sc.requestedDt ? " (requested)" : " (automatic)") << "\n"
+      << "  Rayleigh time t_R  " << s.rayleighTime << " s  (dt = " << w.settings.dt / s.rayleighTime << " t_R)\n"
+      << "  contact time t_c   " << s.contactTime << " s at " << sc.policy.impactSpeed << " m/s, " << s.criticalPair
+      << "  (" << s.contactTime / w.settings.dt << " steps per contact)\n"
+      << "  max overlap        " << 100 * s.maxOverlapRatio << " % of d expected at " << sc.policy.impactSpeed << " m/s\n"
+      << "  stability limit    " << stableTimeStepLimit(s) << " s\n"
+      << "  skin               " << w.settings.skin << " m\n";
+}
+
+double memoryEstimate(const World& w)
+{
+    // Per particle: the store (~200 B), wall columns (~100 B per wall), cells and lists;
+    // per pair (about 4 listed pairs per particle in a dense bed): ~180 B.
+    const double n = double(w.particles.size());
+    return n * (200.0 + 100.0 * double(w.walls.size()) + 4.0 * 180.0 + 16.0);
+}
+
+int check(const std::string& path)
+{
+    Scene sc = loadPrepared(path, {}, false);
+    std::cout << path << ": valid\n";
+    printScales(std::cout, sc);
+    double total = 0.0;
+    for (const auto& st : sc.stages) total += st.duration;
+    std::cout << "  stages             " << sc.stages.size() << ", at most " << total << " s = "
+              << std::uint64_t(total / sc.world->settings.dt) << " steps\n"
+              << "  memory estimate    " << memoryEstimate(*sc.world) / 1048576.0 << " MiB\n"
+              << "  output             " << (sc.hasOutput ? sc.outputPath.string() : "(none)") << "\n";
+    return 0;
+}
+
+void printInfo(bool markdown)
+{
+    const Registry& r = builtinRegistry();
+    auto range = [](const ParamSpec& p) {
+        std::ostringstream s;
+        s << std::setprecision(6);
+        if (!p.choices.empty()) {
+            for (std::size_t k = 0; k < p.choices.size(); ++k) s << (k ? ", " : "") << "`" << p.choices[k] << "`";
+            return s.str();
+        }
+        const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
+        if (lo && hi) s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
+        else if (lo) s << (p.minExclusive ? "> " : ">= ") << p.min;
+        else if (hi) s << "<= " << p.max;
+        return s.str();
+    };
+    auto value = [](const ParamValue& v) {
+        std::ostringstream s;
+        s << std::setprecision(6);
+        std::visit(
+            [&](const auto& x) {
+                using T = std::decay_t<decltype(x)>;
+                if constexpr (std::is_same_v<T, bool>) s << (x ? "true" : "false");
+                else if constexpr (std::is_same_v<T, std::string>) s << '"' << x << '"';
+                else if constexpr (std::is_same_v<T, Vec3>) s << '[' << x.x << ", " << x.y << ", " << x.z << ']';
+                else if constexpr (std::is_same_v<T, std::vector<double>>) {
+                    s << '[';
+                    for (std::size_t k = 0; k < x.size(); ++k) s << (k ? ", " : "") << x[k];
+                    s << ']';
+                } else if constexpr (std::is_same_v<T, std::vector<std::string>>) s << "[...]";
+                else s << x;
+            },
+            v);
+        return s.str();
+    };
+    auto table = [&](const std::string& title, const std::string& doc, const std::vector<ParamSpec>& params) {
+        if (markdown) {
+            std::cout << "\n### " << title << "\n\n" << doc << "\n\n";
+            if (params.empty()) return;
+            std::cout << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
+            for (const auto& p : params)
+                std::cout << "| `" << p.key << "` | " << typeName(p.type) << " | " << (p.unit.empty() ? "" : p.unit)
+                          << " | " << (p.fallback ? "`" + value(*p.fallback) + "`" : (p.optional ? "(see meaning)" : "**required**"))
+                          << " | " << range(p) << " | " << p.doc << " |\n";
+        } else {
+            std::cout << "  " << title << ": " << doc << "\n";
+            for (const auto& p : params)
+                std::cout << "      " << std::left << std::setw(28) << p.key << typeName(p.type)
+                          << (p.unit.empty() || p.unit == "-" ? "" : " [" + p.unit + "]")
+                          << (p.fallback ? " = " + value(*p.fallback) : (p.optional ? "" : " (required)")) << "\n";
+        }
+    };
+    if (markdown) {
+        std::cout << "# TOML reference\n\nGenerated by `pellet info --markdown` from the declarations in the code (do not "
+                     "edit by hand; `tests/scenarios` checks that this file is current). SI units throughout.\n\n"
+                     "## The scene's own tables\n";
+    } else {
+        std::cout << "pellet " << pelletVersion() << "\nthreads available: " << tbb::info::default_concurrency()
+                  << "\n\nscene tables:\n";
+    }
+    for (const auto& t : sceneTables()) table(t.table, t.doc, t.params);
+    if (markdown) std::cout << "\n## `[contact]`: the contact law (key `law`, default `hertz_mindlin`)\n";
+    else std::cout << "\ncontact laws ([contact] law = ...):\n";
+    for (const auto& [name, f] : r.contactLaws.all()) table(markdown ? "law = \"" + name + "\"" : name, f.doc, f.params);
+    if (markdown) std::cout << "\n## `[[wall]]`: walls (key `type`)\n";
+    else std::cout << "\nwalls ([[wall]] type = ...):\n";
+    for (const auto& [name, f] : r.walls.all()) table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
+    const std::pair<PluginKind, const char*> kinds[] = {{PluginKind::Insertion, "[[insert]]"},
+                                                        {PluginKind::BodyForce, "[gravity]"},
+                                                        {PluginKind::Output, "[output]"},
+                                                        {PluginKind::Checkpoint, "[checkpoint]"}};
+    for (const auto& [kind, label] : kinds) {
+        auto it = r.plugins.find(kind);
+        if (it == r.plugins.end()) continue;
+        if (markdown) std::cout << "\n## `" << label << "`: " << kindName(kind) << " plugins (key `type`)\n";
+        else std::cout << "\n" << kindName(kind) << " plugins (" << label << " type = ...):\n";
+        for (const auto& [name, f] : it->second.all()) table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
+    }
+}
+
+void onSignal(int) { stopRequested() = true; }
+
+int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet, const std::string& logPath,
+        std::size_t threads)
+{
+    std::ofstream log;
+    if (!logPath.empty()) {
+        log.open(logPath);
+        if (!log) throw SceneError(logPath + ": cannot write the log file");
+    }
+    RunOptions opt;
+    if (!out.empty()) opt.outputPath = out;
+    if (!restart.empty()) opt.restartFrom = restart;
+    opt.progress = [&](const Progress& p) {
+        if (!quiet)
+            std::cerr << std::setprecision(4) << "[pellet] " << p.stage << "  t = " << p.time << " s (stage ends by "
+                      << p.stageEnd << " s)  step " << p.step << "  " << std::setprecision(3) << p.stepsPerSecond
+                      << " steps/s  KE " << p.kineticEnergy << " J  ETA " << duration(p.etaSeconds) << std::endl;
+        if (log)
+            log << "{\"event\":\"progress\",\"stage\":" << json(p.stage) << ",\"time\":" << p.time << ",\"step\":" << p.step
+                << ",\"steps_per_second\":" << p.stepsPerSecond << ",\"kinetic_energy\":" << p.kineticEnergy
+                << ",\"eta_seconds\":" << p.etaSeconds << "}" << std::endl;
+    };
+
+    Scene sc = loadPrepared(path, opt, true);
+    World& w = *sc.world;
+    if (!quiet) {
+        std::cout << "pellet " << pelletVersion() << ": " << path << (restart.empty() ? "" : " (restart from " + restart + ")")
+                  << ", " << threads << " thread" << (threads == 1 ? "" : "s") << "\n";
+        printScales(std::cout, sc);
+        std::cout << std::flush;
+    }
+    if (log)
+        log << "{\"event\":\"start\",\"scene\":" << json(path) << ",\"particles\":" << w.particles.size()
+            << ",\"dt\":" << w.settings.dt << ",\"threads\":" << threads << "}" << std::endl;
+
+    std::signal(SIGINT, onSignal);
+    std::signal(SIGTERM, onSignal);
+    const RunOutcome o = runStages(w, sc.stages, opt.restartFrom.has_value(), opt.progress, 2.0);
+    const double steps = double(w.step);
+    if (!quiet || o.status != RunStatus::Completed) {
+        std::ostream& os = o.status == RunStatus::Completed ? std::cout : std::cerr;
+        os << std::setprecision(6) << (o.status == RunStatus::Failed ? "error: run failed: " : "") << o.message << "\n";
+        if (o.status == RunStatus::Failed)
+            os << "  suggested dt: " << automaticTimeStep(sc.scales, sc.policy) << " s (now " << w.settings.dt << " s)\n";
+    }
+    if (!quiet) {
+        std::cout << std::setprecision(6) << "summary\n"
+                  << "  steps              " << w.step << " in " << o.wallSeconds << " s wall (" << steps / o.wallSeconds
+                  << " steps/s, " << steps * double(w.particles.size()) / o.wallSeconds << " particle-steps/s)\n"
+                  << "  kinetic energy     " << w.kineticEnergy() << " J\n"
+                  << "  contacts           " << w.touchingPairs() << " particle-particle\n";
+        for (std::size_t k = 0; k < w.walls.size(); ++k) {
+            const Vec3 f = w.wallLoads()[k].total();
+            std::cout << "  wall " << k << " load        [" << f.x << ", " << f.y << ", " << f.z << "] N  ("
+                      << w.walls[k]->describe() << ")\n";
+        }
+        std::cout << "  neighbour builds   " << w.profile.neighborBuilds << "\n  phases [s]        ";
+        for (int p = 0; p < Profile::Count; ++p) std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds[std::size_t(p)];
+        std::cout << "\n  state hash         " << hex(w.stateHash()) << "\n";
+        if (sc.hasOutput)
+            std::cout << "  output             "
+                      << (o.status == RunStatus::Completed ? sc.outputPath.string() : sc.outputPath.string() + ".partial (incomplete)")
+                      << "\n";
+    }
+    if (log)
+        log << "{\"event\":\"finish\",\"status\":" << json(o.status == RunStatus::Completed ? "completed" : o.status == RunStatus::Failed ? "failed" : "interrupted")
+            << ",\"message\":" << json(o.message) << ",\"steps\":" << w.step << ",\"wall_seconds\":" << o.wallSeconds
+            << ",\"state_hash\":\"" << hex(w.stateHash()) << "\"}" << std::endl;
+    switch (o.status) {
+    case RunStatus::Completed: return 0;
+    case RunStatus::Failed: return kExitFailed;
+    case RunStatus::Interrupted: return kExitInterrupted;
+    }
+    return 1;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"pellet: a CPU-only discrete element method engine"};
+    app.require_subcommand(1);
+    std::string scene, out, restart, log;
+    std::size_t threads = 0;
+    bool quiet = false, markdown = false;
+
+    auto* runCmd = app.add_subcommand("run", "run a scene");
+    runCmd->add_option("scene", scene, "scene file (TOML)")->required();
+    runCmd->add_option("--threads", threads, "worker threads (default: all cores)");
+    runCmd->add_option("--out", out, "output file (overrides [output] file)");
+    runCmd->add_option("--restart", restart, "continue from this checkpoint file");
+    runCmd->add_flag("--quiet", quiet, "print nothing but errors");
+    runCmd->add_option("--log", log, "write a machine-readable log (JSON lines) to this file");
+    auto* checkCmd = app.add_subcommand("check", "validate a scene and print its derived numbers");
+    checkCmd->add_option("scene", scene, "scene file (TOML)")->required();
+    auto* infoCmd = app.add_subcommand("info", "version and registered plugins");
+    infoCmd->add_flag("--markdown", markdown, "print the TOML reference as Markdown");
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return kExitBadInput;
+    }
+
+    try {
+        if (*infoCmd) {
+            printInfo(markdown);
+            return 0;
+        }
+        if (threads == 0) threads = std::size_t(tbb::info::default_concurrency());
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        if (*checkCmd) return check(scene);
+        return run(scene, out, restart, quiet, log, threads);
+    } catch (const SceneError& e) {
+        std::cerr << "error: " << e.what() << std::endl;
+        return kExitBadInput;
+    } catch (const SetupError& e) {
+        std::cerr << "error: " << scene << ": " << e.what() << std::endl;
+        return kExitBadInput;
+    } catch (const std::exception& e) {
+        std::cerr << "error: " << e.what() << std::endl;
+        return 1;
+    }
+}

@@ -1,0 +1,526 @@
+#include "scene.hpp"
+
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <set>
+#include <sstream>
+
+namespace pellet {
+
+using namespace std::string_view_literals;
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+ParamSpec optionalParam(ParamSpec s)
+{
+    s.optional = true;
+    return s;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Declarations of the scene's own tables
+
+std::vector<ParamSpec> sceneParams()
+{
+    return {stringParam("name", "name of the scene, used for default output names; default: the file's stem", std::string{}),
+            stringParam("description", "free text", std::string{}),
+            intParam("seed", "seed of every random choice (insertion)", 1, 0, 9.2e18)};
+}
+
+std::vector<ParamSpec> timeParams()
+{
+    return {optionalParam(realParam("dt", "s", "time step; default: automatic, min(rayleigh_fraction t_R, t_c / steps_per_contact)",
+                                    std::nullopt, 0.0, kInf, true)),
+            realParam("rayleigh_fraction", "-", "automatic dt as a fraction of the Rayleigh time t_R", 0.2, 0.0,
+                      TimeStepPolicy::kMaxRayleighFraction, true),
+            realParam("steps_per_contact", "-", "automatic dt resolves the Hertz contact duration t_c with this many steps",
+                      20.0, TimeStepPolicy::kMinStepsPerContact, 1e6),
+            realParam("impact_speed", "m/s", "expected relative impact speed, for t_c and the expected overlap", 1.0, 0.0,
+                      1e4, true),
+            boolParam("accept_large_dt", "allow a dt above the stability limit (0.5 t_R or t_c / 10)", false)};
+}
+
+std::vector<ParamSpec> neighborParams()
+{
+    return {optionalParam(realParam("skin", "m",
+                                    "Verlet skin; the list is rebuilt when a particle has moved half of it; default: "
+                                    "skin_fraction times the largest diameter",
+                                    std::nullopt, 0.0, kInf, true)),
+            realParam("skin_fraction", "-", "default skin as a fraction of the largest diameter", 0.1, 0.0, 10.0, true),
+            intParam("reorder_interval", "reorder the particles along a Morton curve every this many list builds (0: never)",
+                     20, 0, 1e9)};
+}
+
+std::vector<ParamSpec> materialParams()
+{
+    return {stringParam("name", "name the other tables refer to", std::nullopt),
+            realParam("youngs_modulus", "Pa", "Young's modulus E", std::nullopt, 0.0, kInf, true),
+            realParam("poisson_ratio", "-", "Poisson's ratio nu", std::nullopt, -1.0, 0.5, true),
+            realParam("density", "kg/m^3", "density rho", std::nullopt, 0.0, kInf, true)};
+}
+
+std::vector<ParamSpec> interactionParams()
+{
+    ParamSpec m = stringParam("materials", "the two materials (may be the same)", std::nullopt);
+    m.type = ParamType::StringList;
+    return {m,
+            realParam("restitution", "-", "normal coefficient of restitution e", std::nullopt, 0.0, 1.0),
+            realParam("friction", "-", "Coulomb sliding friction coefficient mu", std::nullopt, 0.0, 100.0),
+            realParam("rolling_friction", "-", "rolling friction coefficient mu_r (used by the rolling laws)", 0.0, 0.0, 10.0)};
+}
+
+std::vector<ParamSpec> stageParams()
+{
+    return {stringParam("name", "name shown in progress lines", std::string{"stage"}),
+            realParam("duration", "s", "the longest the stage lasts", std::nullopt, 0.0, kInf, true),
+            optionalParam(realParam("until_kinetic_energy_below", "J",
+                                    "end the stage earlier once the kinetic energy is below this", std::nullopt, 0.0,
+                                    kInf, true)),
+            realParam("min_duration", "s", "the kinetic-energy condition is not checked before this", 0.0, 0.0),
+            intParam("check_interval", "steps between checks of the condition", 100, 1, 1e9)};
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checking one table against its declaration
+
+struct Where {
+    std::string file;
+    std::string table;
+    toml::source_region region;
+};
+
+[[noreturn]] void fail(const Where& w, const toml::source_region& at, const std::string& key, const std::string& why)
+{
+    std::ostringstream s;
+    s << w.file << ':' << at.begin.line << ':' << at.begin.column << ": " << w.table;
+    if (!key.empty()) s << ": key '" << key << "'";
+    s << ": " << why;
+    throw SceneError(s.str());
+}
+
+std::string range(const ParamSpec& p)
+{
+    std::ostringstream s;
+    const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
+    if (lo && hi) s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
+    else if (lo) s << (p.minExclusive ? "> " : ">= ") << p.min;
+    else if (hi) s << "<= " << p.max;
+    return s.str();
+}
+
+double number(const toml::node& n, const Where& w, const ParamSpec& p)
+{
+    if (auto v = n.value_exact<double>()) return *v;
+    if (auto v = n.value_exact<int64_t>()) return double(*v);
+    fail(w, n.source(), p.key, "expected a number");
+}
+
+void checkRange(double v, const toml::node& n, const Where& w, const ParamSpec& p)
+{
+    const bool below = p.minExclusive ? !(v > p.min) : !(v >= p.min);
+    if (std::isnan(v) || below || v > p.max) {
+        std::ostringstream s;
+        s << "value " << v << " is out of range; allowed: " << range(p);
+        if (!p.unit.empty() && p.unit != "-") s << " " << p.unit;
+        fail(w, n.source(), p.key, s.str());
+    }
+}
+
+ParamValue convert(const toml::node& n, const Where& w, const ParamSpec& p)
+{
+    switch (p.type) {
+    case ParamType::Bool:
+        if (auto v = n.value_exact<bool>()) return *v;
+        fail(w, n.source(), p.key, "expected true or false");
+    case ParamType::Int: {
+        auto v = n.value_exact<int64_t>();
+        if (!v) fail(w, n.source(), p.key, "expected an integer");
+        checkRange(double(*v), n, w, p);
+        return *v;
+    }
+    case ParamType::Real: {
+        const double v = number(n, w, p);
+        checkRange(v, n, w, p);
+        return v;
+    }
+    case ParamType::String: {
+        auto v = n.value_exact<std::string>();
+        if (!v) fail(w, n.source(), p.key, "expected a string");
+        if (!p.choices.empty() && std::find(p.choices.begin(), p.choices.end(), *v) == p.choices.end()) {
+            std::string all;
+            for (const auto& c : p.choices) all += (all.empty() ? "" : ", ") + c;
+            const std::string near = closestMatch(*v, p.choices);
+            fail(w, n.source(), p.key,
+                 "unknown value '" + *v + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; allowed: " + all);
+        }
+        return *v;
+    }
+    case ParamType::Vector: {
+        auto* a = n.as_array();
+        if (!a || a->size() != 3) fail(w, n.source(), p.key, "expected an array of 3 numbers [x, y, z]");
+        Vec3 v;
+        for (int k = 0; k < 3; ++k) v[k] = number((*a)[std::size_t(k)], w, p);
+        return v;
+    }
+    case ParamType::RealList: {
+        auto* a = n.as_array();
+        if (!a) fail(w, n.source(), p.key, "expected an array of numbers");
+        std::vector<double> v;
+        for (const auto& e : *a) {
+            v.push_back(number(e, w, p));
+            checkRange(v.back(), e, w, p);
+        }
+        return v;
+    }
+    case ParamType::StringList: {
+        auto* a = n.as_array();
+        if (!a) fail(w, n.source(), p.key, "expected an array of strings");
+        std::vector<std::string> v;
+        for (const auto& e : *a) {
+            auto s = e.value_exact<std::string>();
+            if (!s) fail(w, e.source(), p.key, "expected an array of strings");
+            v.push_back(*s);
+        }
+        return v;
+    }
+    }
+    fail(w, n.source(), p.key, "unsupported type");
+}
+
+/// Checks every key of t against specs; keys in `alsoAllowed` are handled by the caller.
+Params checkTable(const toml::table& t, const std::vector<ParamSpec>& specs, const Where& w,
+                  const std::set<std::string>& alsoAllowed = {})
+{
+    std::vector<std::string> known(alsoAllowed.begin(), alsoAllowed.end());
+    for (const auto& s : specs) known.push_back(s.key);
+    for (const auto& [k, v] : t) {
+        const std::string key(k.str());
+        if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+        const std::string near = closestMatch(key, known);
+        std::string all;
+        for (const auto& c : known) all += (all.empty() ? "" : ", ") + c;
+        fail(w, k.source(), key, "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known keys: " + all);
+    }
+    Params out;
+    for (const auto& s : specs) {
+        if (const toml::node* n = t.get(s.key)) {
+            out.set(s.key, convert(*n, w, s), true);
+        } else if (s.fallback) {
+            out.set(s.key, *s.fallback, false);
+        } else if (s.required()) {
+            fail(w, t.source(), s.key,
+                 "missing required key (" + typeName(s.type) + (s.unit.empty() || s.unit == "-" ? "" : ", " + s.unit) + ")");
+        }
+    }
+    return out;
+}
+
+std::optional<double> optionalReal(const toml::table& t, const std::string& key, const Params& p)
+{
+    if (!t.get(key)) return std::nullopt;
+    return p.real(key);
+}
+
+const toml::table* subTable(const toml::table& root, const std::string& key, const std::string& file)
+{
+    const toml::node* n = root.get(key);
+    if (!n) return nullptr;
+    if (auto* t = n->as_table()) return t;
+    Where w{file, "[" + key + "]", n->source()};
+    fail(w, n->source(), "", "must be a table: write [" + key + "]");
+}
+
+std::vector<const toml::table*> tableArray(const toml::table& root, const std::string& key, const std::string& file)
+{
+    std::vector<const toml::table*> out;
+    const toml::node* n = root.get(key);
+    if (!n) return out;
+    auto* a = n->as_array();
+    if (!a || !a->is_array_of_tables()) {
+        Where w{file, "[[" + key + "]]", n->source()};
+        fail(w, n->source(), "", "must be an array of tables: write [[" + key + "]] before each entry");
+    }
+    for (const auto& e : *a) out.push_back(e.as_table());
+    return out;
+}
+
+/// Builds an object of a registered type named by the table's `type` key.
+template <class Product>
+std::unique_ptr<Product> build(const toml::table& t, const FactoryTable<Product>& table, const std::string& fallbackType,
+                               const Where& w, const BuildContext& ctx, const std::string& typeKey = "type")
+{
+    std::string type = fallbackType;
+    toml::source_region at = t.source();
+    if (const toml::node* n = t.get(typeKey)) {
+        auto v = n->value_exact<std::string>();
+        if (!v) fail(w, n->source(), typeKey, "expected a string");
+        type = *v;
+        at = n->source();
+    }
+    if (type.empty()) fail(w, t.source(), typeKey, "missing required key; one of: " + [&] {
+        std::string all;
+        for (const auto& nm : table.names()) all += (all.empty() ? "" : ", ") + nm;
+        return all;
+    }());
+    const Factory<Product>* f = table.find(type);
+    if (!f) {
+        std::string all;
+        for (const auto& nm : table.names()) all += (all.empty() ? "" : ", ") + nm;
+        const std::string near = closestMatch(type, table.names());
+        fail(w, at, typeKey, "unknown type '" + type + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; registered: " + all);
+    }
+    Where typed = w;
+    typed.table = w.table + " (" + type + ")";
+    const Params p = checkTable(t, f->params, typed, {typeKey});
+    try {
+        return f->make(p, ctx);
+    } catch (const ParamError& e) {
+        const toml::node* n = t.get(e.key);
+        fail(typed, n ? n->source() : t.source(), e.key, e.what());
+    } catch (const std::invalid_argument& e) {
+        fail(typed, t.source(), "", e.what());
+    }
+}
+
+std::string readFile(const std::filesystem::path& path)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw SceneError(path.string() + ": cannot open the scene file");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+} // namespace
+
+std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates)
+{
+    auto distance = [](const std::string& a, const std::string& b) {
+        std::vector<std::size_t> row(b.size() + 1);
+        for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+        for (std::size_t i = 1; i <= a.size(); ++i) {
+            std::size_t diag = row[0];
+            row[0] = i;
+            for (std::size_t j = 1; j <= b.size(); ++j) {
+                const std::size_t up = row[j];
+                row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+                diag = up;
+            }
+        }
+        return row[b.size()];
+    };
+    std::string best;
+    std::size_t bestDistance = std::max<std::size_t>(2, word.size() / 3) + 1;
+    for (const auto& c : candidates) {
+        const std::size_t d = distance(word, c);
+        if (d < bestDistance) bestDistance = d, best = c;
+    }
+    return best;
+}
+
+std::vector<TableDoc> sceneTables()
+{
+    return {{"[scene]", "name and seed", sceneParams()},
+            {"[time]", "the time step (docs/contact-models.md, \"Time step\")", timeParams()},
+            {"[neighbors]", "the Verlet list", neighborParams()},
+            {"[[material]]", "one table per material; particles and walls name them", materialParams()},
+            {"[[interaction]]", "one table per pair of materials that can touch", interactionParams()},
+            {"[[stage]]", "the run is a list of stages, run in order", stageParams()}};
+}
+
+Scene loadScene(const std::filesystem::path& path, const Registry& registry, const LoadOptions& options)
+{
+    Scene scene;
+    scene.path = path;
+    scene.text = readFile(path);
+    const std::string file = path.string();
+    toml::table root;
+    try {
+        root = toml::parse(scene.text, std::string_view{file});
+    } catch (const toml::parse_error& e) {
+        std::ostringstream s;
+        s << file << ':' << e.source().begin.line << ':' << e.source().begin.column << ": syntax error: " << e.description();
+        throw SceneError(s.str());
+    }
+
+    const std::vector<std::string> topLevel = {"scene",  "time",   "neighbors",  "contact", "material", "interaction",
+                                               "gravity", "wall",  "insert",     "output",  "checkpoint", "stage"};
+    for (const auto& [k, v] : root) {
+        const std::string key(k.str());
+        if (std::find(topLevel.begin(), topLevel.end(), key) != topLevel.end()) continue;
+        Where w{file, "top level", k.source()};
+        const std::string near = closestMatch(key, topLevel);
+        std::string all;
+        for (const auto& c : topLevel) all += (all.empty() ? "" : ", ") + c;
+        fail(w, k.source(), key, "unknown table" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known: " + all);
+    }
+
+    auto& world = *(scene.world = std::make_unique<World>());
+    const toml::table empty;
+    auto table = [&](const std::string& key) {
+        const toml::table* t = subTable(root, key, file);
+        return std::pair<const toml::table&, Where>(t ? *t : empty, Where{file, "[" + key + "]", t ? t->source() : root.source()});
+    };
+
+    // [scene]
+    auto [st, sw] = table("scene");
+    const Params sp = checkTable(st, sceneParams(), sw);
+    scene.name = sp.string("name").empty() ? path.stem().string() : sp.string("name");
+    const auto seed = std::uint64_t(sp.integer("seed"));
+
+    // [time]
+    auto [tt, tw] = table("time");
+    const Params tp = checkTable(tt, timeParams(), tw);
+    scene.requestedDt = optionalReal(tt, "dt", tp);
+    scene.policy.rayleighFraction = tp.real("rayleigh_fraction");
+    scene.policy.stepsPerContact = tp.real("steps_per_contact");
+    scene.policy.impactSpeed = tp.real("impact_speed");
+    scene.acceptLargeDt = tp.flag("accept_large_dt");
+
+    // [neighbors]
+    auto [nt, nw] = table("neighbors");
+    const Params np = checkTable(nt, neighborParams(), nw);
+    scene.requestedSkin = optionalReal(nt, "skin", np);
+    scene.skinFraction = np.real("skin_fraction");
+    world.settings.reorderInterval = int(np.integer("reorder_interval"));
+
+    // [[material]]
+    const auto materials = tableArray(root, "material", file);
+    if (materials.empty()) fail(Where{file, "[[material]]", root.source()}, root.source(), "", "a scene needs at least one [[material]]");
+    for (std::size_t k = 0; k < materials.size(); ++k) {
+        Where w{file, "[[material]] #" + std::to_string(k + 1), materials[k]->source()};
+        const Params p = checkTable(*materials[k], materialParams(), w);
+        if (world.materials.find(p.string("name")))
+            fail(w, materials[k]->get("name")->source(), "name", "material '" + p.string("name") + "' is defined twice");
+        world.materials.add({p.string("name"), p.real("youngs_modulus"), p.real("poisson_ratio"), p.real("density")});
+    }
+
+    // [[interaction]]
+    const std::size_t nm = world.materials.size();
+    std::vector<bool> defined(nm * nm, false);
+    for (std::size_t k = 0; k < tableArray(root, "interaction", file).size(); ++k) {
+        const toml::table& t = *tableArray(root, "interaction", file)[k];
+        Where w{file, "[[interaction]] #" + std::to_string(k + 1), t.source()};
+        const Params p = checkTable(t, interactionParams(), w);
+        const auto& names = p.get<std::vector<std::string>>("materials");
+        const toml::node* at = t.get("materials");
+        if (names.size() != 2) fail(w, at->source(), "materials", "expected two material names");
+        std::uint16_t ab[2];
+        for (int m = 0; m < 2; ++m) {
+            auto idx = world.materials.find(names[std::size_t(m)]);
+            if (!idx) fail(w, at->source(), "materials", "unknown material '" + names[std::size_t(m)] + "'; defined: " + world.materials.names());
+            ab[m] = *idx;
+        }
+        if (defined[ab[0] * nm + ab[1]]) fail(w, at->source(), "materials", "this pair already has an interaction");
+        defined[ab[0] * nm + ab[1]] = defined[ab[1] * nm + ab[0]] = true;
+        world.materials.setInteraction(ab[0], ab[1], {p.real("restitution"), p.real("friction"), p.real("rolling_friction")});
+    }
+    scene.interactionDefined = defined;
+
+    // Output path: --out, else [output] file, else <name>.h5 in the current folder.
+    const toml::table* outTable = subTable(root, "output", file);
+    scene.hasOutput = outTable != nullptr;
+    scene.outputPath = scene.name + ".h5";
+    if (outTable)
+        if (auto f = outTable->get("file"); f && f->value_exact<std::string>() && !f->value_exact<std::string>()->empty())
+            scene.outputPath = *f->value_exact<std::string>();
+    if (options.outputPath) scene.outputPath = *options.outputPath;
+
+    BuildContext ctx{world.materials, path.parent_path(), scene.outputPath, seed, scene.text};
+
+    // [contact]
+    auto [ct, cw] = table("contact");
+    world.contactModel = *build(ct, registry.contactLaws, "hertz_mindlin", cw, ctx, "law");
+
+    // [[wall]]
+    const auto walls = tableArray(root, "wall", file);
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+        Where w{file, "[[wall]] #" + std::to_string(k + 1), walls[k]->source()};
+        world.walls.push_back(build(*walls[k], registry.walls, "", w, ctx));
+    }
+
+    // Plugins, in the order of their kinds: insertion, body forces, output, checkpoint.
+    auto addPlugin = [&](PluginKind kind, const toml::table& t, const std::string& label, const std::string& fallback) {
+        Where w{file, label, t.source()};
+        auto it = registry.plugins.find(kind);
+        static const FactoryTable<Plugin> none;
+        world.plugins.push_back(build(t, it == registry.plugins.end() ? none : it->second, fallback, w, ctx));
+        scene.pluginKinds.push_back(kind);
+    };
+    const auto inserts = tableArray(root, "insert", file);
+    for (std::size_t k = 0; k < inserts.size(); ++k) {
+        ctx.seed = seed + 1000003ULL * k; // each insertion its own stream
+        addPlugin(PluginKind::Insertion, *inserts[k], "[[insert]] #" + std::to_string(k + 1), "");
+    }
+    if (const toml::table* g = subTable(root, "gravity", file)) addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
+    if (outTable) addPlugin(PluginKind::Output, *outTable, "[output]", "hdf5");
+    if (const toml::table* c = subTable(root, "checkpoint", file)) addPlugin(PluginKind::Checkpoint, *c, "[checkpoint]", "hdf5");
+
+    // [[stage]]
+    const auto stages = tableArray(root, "stage", file);
+    if (stages.empty()) fail(Where{file, "[[stage]]", root.source()}, root.source(), "", "a scene needs at least one [[stage]] (with a duration)");
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+        Where w{file, "[[stage]] #" + std::to_string(k + 1), stages[k]->source()};
+        const Params p = checkTable(*stages[k], stageParams(), w);
+        Stage s;
+        s.name = p.string("name");
+        s.duration = p.real("duration");
+        s.kineticEnergyBelow = optionalReal(*stages[k], "until_kinetic_energy_below", p);
+        s.minDuration = p.real("min_duration");
+        s.checkInterval = std::uint64_t(p.integer("check_interval"));
+        scene.stages.push_back(s);
+    }
+    return scene;
+}
+
+void prepareScene(Scene& scene, bool restarting, bool setupOthers)
+{
+    World& w = *scene.world;
+    const std::string file = scene.path.string();
+    for (std::size_t k = 0; k < w.plugins.size(); ++k)
+        if (scene.pluginKinds[k] == PluginKind::Insertion) w.plugins[k]->setup(w, restarting);
+    if (w.particles.empty()) throw SceneError(file + ": the scene has no particles (add an [[insert]] table)");
+
+    // Every pair of materials that can meet needs its interaction.
+    const std::size_t nm = w.materials.size();
+    std::set<std::uint16_t> particleMaterials(w.particles.material.begin(), w.particles.material.end());
+    std::set<std::uint16_t> partners = particleMaterials;
+    for (const auto& wall : w.walls) partners.insert(wall->material());
+    for (auto a : particleMaterials)
+        for (auto b : partners)
+            if (!scene.interactionDefined[a * nm + b])
+                throw SceneError(file + ": no [[interaction]] for materials '" + w.materials[a].name + "' and '" +
+                                 w.materials[b].name + "', which can touch");
+
+    const double dmax = 2.0 * *std::max_element(w.particles.radius.begin(), w.particles.radius.end());
+    w.settings.skin = scene.requestedSkin ? *scene.requestedSkin : scene.skinFraction * dmax;
+
+    scene.scales = timeScales(w, scene.policy.impactSpeed);
+    const double limit = stableTimeStepLimit(scene.scales);
+    if (scene.requestedDt) {
+        if (*scene.requestedDt > limit && !scene.acceptLargeDt) {
+            std::ostringstream s;
+            s << file << ": [time] key 'dt': " << *scene.requestedDt << " s is above the stability limit " << limit
+              << " s (0.5 t_R = " << 0.5 * scene.scales.rayleighTime << " s, t_c/10 = " << scene.scales.contactTime / 10
+              << " s for " << scene.scales.criticalPair << " at " << scene.policy.impactSpeed
+              << " m/s); use dt <= " << automaticTimeStep(scene.scales, scene.policy)
+              << " s, or set accept_large_dt = true";
+            throw SceneError(s.str());
+        }
+        w.settings.dt = *scene.requestedDt;
+    } else {
+        w.settings.dt = automaticTimeStep(scene.scales, scene.policy);
+    }
+
+    if (!setupOthers) return;
+    for (std::size_t k = 0; k < w.plugins.size(); ++k)
+        if (scene.pluginKinds[k] != PluginKind::Insertion) w.plugins[k]->setup(w, restarting);
+}
+
+} // namespace pellet

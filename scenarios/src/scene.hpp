@@ -1,0 +1,70 @@
+#pragma once
+/// @file scene.hpp
+/// The scene loader: a TOML file to a configured World. Every key of every table is checked
+/// against its declaration (type, unit, default, allowed range) before anything runs; a bad
+/// scene stops with the file, line, key and reason (SceneError). The reference of all keys,
+/// docs/toml-reference.md, is generated from the same declarations (`pellet info --markdown`).
+
+#include "pellet/engine/registry.hpp"
+#include "pellet/engine/run.hpp"
+#include "pellet/engine/timestep.hpp"
+#include "pellet/engine/world.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pellet {
+
+/// A scene that cannot be used. what() is the complete message, starting with file:line.
+struct SceneError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct LoadOptions {
+    std::optional<std::filesystem::path> outputPath; ///< overrides [output] file
+};
+
+struct Scene {
+    std::filesystem::path path;
+    std::string name;
+    std::string text;
+    std::unique_ptr<World> world;
+    std::vector<Stage> stages;
+    std::vector<PluginKind> pluginKinds; ///< kind of each world.plugins entry, same order
+    std::filesystem::path outputPath;
+    bool hasOutput = false;
+
+    // Time step and skin, resolved once the particles exist (resolveNumerics).
+    TimeStepPolicy policy;
+    std::optional<double> requestedDt;
+    bool acceptLargeDt = false;
+    std::optional<double> requestedSkin;
+    double skinFraction = 0.1;
+    TimeScales scales;
+    std::vector<bool> interactionDefined; ///< materials x materials
+};
+
+Scene loadScene(const std::filesystem::path& path, const Registry& registry, const LoadOptions& options = {});
+
+/// Calls setup() of the insertion plugins, then fixes dt and the skin from the particles (and
+/// checks that every pair of materials that can meet has an interaction), then, if
+/// setupOthers, calls setup() of the other plugins (outputs create their files there).
+/// Throws SceneError (bad input) or SetupError.
+void prepareScene(Scene& scene, bool restarting, bool setupOthers = true);
+
+/// The declarations of the scene's own tables, for the reference documentation.
+struct TableDoc {
+    std::string table; ///< as written in TOML, e.g. "[time]" or "[[material]]"
+    std::string doc;
+    std::vector<ParamSpec> params;
+};
+std::vector<TableDoc> sceneTables();
+
+/// "did you mean" helper: the closest candidate within a small edit distance, or "".
+std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates);
+
+} // namespace pellet

@@ -1,0 +1,35 @@
+#pragma once
+/// @file session.hpp
+/// One run of a scene from start to end, as `pellet run` does it, callable from tests and
+/// benchmarks: load, prepare (or restore a checkpoint), run the stages.
+
+#include "scene.hpp"
+
+#include <filesystem>
+#include <optional>
+
+namespace pellet {
+
+/// A registry with the engine's and the built-in plugins' factories.
+const Registry& builtinRegistry();
+
+struct RunOptions {
+    std::optional<std::filesystem::path> outputPath;
+    std::optional<std::filesystem::path> restartFrom; ///< a checkpoint file
+    ProgressSink progress;
+    double progressInterval = 2.0; ///< wall seconds between progress reports
+};
+
+struct Session {
+    Scene scene;
+    RunOutcome outcome;
+};
+
+/// Loads and prepares a scene without running it (for `pellet check` and tests).
+Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& options, bool setupOthers);
+
+/// Runs a scene. Bad input throws SceneError or SetupError before the first step; a run that
+/// fails (non-finite state) returns with outcome.status == RunStatus::Failed.
+Session runScene(const std::filesystem::path& scenePath, const RunOptions& options);
+
+} // namespace pellet
