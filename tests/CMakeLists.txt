@@ -1,0 +1,26 @@
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+add_library(pellet_test_support INTERFACE)
+target_include_directories(pellet_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(pellet_test_support INTERFACE PELLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+function(pellet_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE pellet_scenarios pellet_test_support GTest::gtest_main pellet_warnings)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+endfunction()
+
+pellet_test(test_engine
+  engine/test_neighbors.cpp
+  engine/test_hertz_impact.cpp
+  engine/test_conservation.cpp
+  engine/test_determinism.cpp
+  engine/test_laws.cpp)
+pellet_test(test_scenarios
+  scenarios/test_pipe.cpp
+  scenarios/test_restart.cpp
+  scenarios/test_bad_scenes.cpp
+  scenarios/test_cli.cpp)
+target_compile_definitions(test_scenarios PRIVATE PELLET_BINARY="$<TARGET_FILE:pellet>")
+add_dependencies(test_scenarios pellet)

@@ -1,0 +1,94 @@
+// The `pellet` command end to end: exit codes, the generated TOML reference, every case
+// under scenarios/cases passes `pellet check`, and a run restarted from its own checkpoint
+// plugin ends in the same state as the uninterrupted run.
+
+#include "support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+
+namespace {
+
+struct Result {
+    int code;
+    std::string out;
+};
+
+Result shell(const std::string& args, const std::filesystem::path& cwd = {})
+{
+    const std::string cmd =
+        (cwd.empty() ? "" : "cd '" + cwd.string() + "' && ") + std::string(PELLET_BINARY) + " " + args + " 2>&1";
+    std::FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int status = pclose(p);
+    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string readAll(const std::filesystem::path& p)
+{
+    std::ifstream in(p);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+std::string hashLine(const std::string& out)
+{
+    const auto at = out.find("state hash");
+    return at == std::string::npos ? "" : out.substr(at, out.find('\n', at) - at);
+}
+
+} // namespace
+
+TEST(Cli, BadScenesExitWithCodeTwo)
+{
+    pellet::test::TempDir dir("cli-bad");
+    for (const auto& e : std::filesystem::directory_iterator(pellet::test::sourceDir() / "tests/data/bad_scenes")) {
+        const Result r = shell("run " + e.path().string() + " --quiet", dir.path);
+        EXPECT_EQ(r.code, 2) << e.path().filename() << ": " << r.out;
+        EXPECT_NE(r.out.find("error: "), std::string::npos) << r.out;
+        EXPECT_TRUE(std::filesystem::is_empty(dir.path)) << e.path().filename() << " left a file behind";
+    }
+    EXPECT_EQ(shell("run /nonexistent/scene.toml").code, 2);
+    EXPECT_EQ(shell("frobnicate").code, 2);
+}
+
+TEST(Cli, TomlReferenceIsCurrent)
+{
+    const Result r = shell("info --markdown");
+    ASSERT_EQ(r.code, 0);
+    EXPECT_EQ(r.out, readAll(pellet::test::sourceDir() / "docs/toml-reference.md"))
+        << "regenerate: build/release/scenarios/pellet info --markdown > docs/toml-reference.md";
+}
+
+TEST(Cli, EveryCaseIsValid)
+{
+    for (const auto& e : std::filesystem::recursive_directory_iterator(pellet::test::sourceDir() / "scenarios/cases")) {
+        if (e.path().extension() != ".toml") continue;
+        const Result r = shell("check " + e.path().string());
+        EXPECT_EQ(r.code, 0) << e.path() << ": " << r.out;
+        EXPECT_NE(r.out.find("Rayleigh time"), std::string::npos);
+    }
+}
+
+TEST(Cli, RestartFromTheCheckpointPluginContinuesBitwise)
+{
+    pellet::test::TempDir dir("cli-restart");
+    const auto scene = pellet::test::sourceDir() / "tests/data/scenes/pour_checkpointed.toml";
+    const Result full = shell("run " + scene.string() + " --out " + (dir.path / "full.h5").string());
+    ASSERT_EQ(full.code, 0) << full.out;
+    // The checkpoint file holds the state at the last multiple of its interval before the end.
+    const auto ck = dir.path / "full.checkpoint.h5";
+    ASSERT_TRUE(std::filesystem::exists(ck));
+    const Result resumed = shell("run " + scene.string() + " --restart " + ck.string() + " --out " + (dir.path / "resumed.h5").string());
+    ASSERT_EQ(resumed.code, 0) << resumed.out;
+    ASSERT_FALSE(hashLine(full.out).empty());
+    EXPECT_EQ(hashLine(resumed.out), hashLine(full.out));
+}
