@@ -22,5 +22,9 @@ pellet_test(test_scenarios
   scenarios/test_restart.cpp
   scenarios/test_bad_scenes.cpp
   scenarios/test_cli.cpp)
+pellet_test(test_plugins
+  plugins/test_insertion.cpp
+  plugins/test_output.cpp)
+target_link_libraries(test_plugins PRIVATE hdf5::hdf5)
 target_compile_definitions(test_scenarios PRIVATE PELLET_BINARY="$<TARGET_FILE:pellet>")
 add_dependencies(test_scenarios pellet)

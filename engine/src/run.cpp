@@ -13,7 +13,8 @@ std::atomic<bool>& stopRequested()
 
 namespace {
 
-std::uint64_t stageSteps(const Stage& s, double dt) { return std::uint64_t(std::ceil(s.duration / dt - 1e-9)); }
+// The tolerance keeps a duration of exactly n steps at n despite round-off in duration / dt.
+std::uint64_t stageSteps(const Stage& s, double dt) { return std::uint64_t(std::ceil(s.duration / dt - 1e-6)); }
 
 bool conditionMet(const World& w, const Stage& s, std::uint64_t stepsInStage)
 {

@@ -84,8 +84,15 @@ void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const
     std::vector<std::vector<ContactHistory>> wallHistory;
     for (auto& c : mWallContacts) wallHistory.push_back(c.history);
     prepareContactTables();
-    for (std::size_t w = 0; w < wallHistory.size() && w < mWallContacts.size(); ++w)
-        if (wallHistory[w].size() == particles.size()) mWallContacts[w].history = std::move(wallHistory[w]);
+    for (std::size_t w = 0; w < wallHistory.size() && w < mWallContacts.size(); ++w) {
+        if (wallHistory[w].size() != particles.size()) continue;
+        auto& c = mWallContacts[w];
+        c.history = std::move(wallHistory[w]);
+        // Mark contacts with history as touching, so they are cleared when they open.
+        for (std::size_t i = 0; i < c.history.size(); ++i)
+            if (c.history[i].tangential != Vec3{} || c.history[i].rolling != Vec3{})
+                c.overlap[i] = std::numeric_limits<double>::min();
+    }
     mPairs.referencePosition = std::move(referencePositions);
     buildPairList();
     restoreHistory(saved);
@@ -333,9 +340,12 @@ void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coe
             const double rsum = ri + P.radius[j];
             const double dist2 = norm2(d);
             if (dist2 >= rsum * rsum) {
-                L.history[p] = {};
-                L.force[p] = L.torqueFirst[p] = L.torqueSecond[p] = {};
-                L.overlap[p] = L.normalForce[p] = 0.0;
+                // Open contacts hold zeros; write only when one opens, to spare memory traffic.
+                if (L.overlap[p] != 0.0) {
+                    L.history[p] = {};
+                    L.force[p] = L.torqueFirst[p] = L.torqueSecond[p] = {};
+                    L.overlap[p] = L.normalForce[p] = 0.0;
+                }
                 continue;
             }
             const double rj = P.radius[j], mj = P.mass[j];
@@ -383,9 +393,11 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
                     double delta;
                     Vec3 n;
                     if (!walls[w]->touch(P.position[i], P.radius[i], delta, n)) {
-                        c.history[i] = {};
-                        c.force[i] = {};
-                        c.overlap[i] = c.normalForce[i] = 0.0;
+                        if (c.overlap[i] != 0.0) { // the contact just opened
+                            c.history[i] = {};
+                            c.force[i] = {};
+                            c.overlap[i] = c.normalForce[i] = 0.0;
+                        }
                         continue;
                     }
                     // The contact area of a rigid wall lies on the wall's surface.

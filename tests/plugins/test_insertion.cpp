@@ -1,0 +1,108 @@
+// Random insertion: exact class counts, no overlap, inside the region, seeded, and the
+// truncated distributions stay within their bounds with the requested mean.
+
+#include "support.hpp"
+
+#include "session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+using namespace pellet;
+
+namespace {
+
+/// Builds the `random` insertion from its declared defaults plus the given values, and runs it.
+std::unique_ptr<World> insert(const std::map<std::string, ParamValue>& values, std::uint64_t seed = 5)
+{
+    auto world = std::make_unique<World>();
+    World& w = *world;
+    test::oneMaterial(w, 1e7, 0.3, 2500, 0.5, 0.5);
+    const auto* f = builtinRegistry().plugins.at(PluginKind::Insertion).find("random");
+    Params p;
+    for (const auto& s : f->params) {
+        auto it = values.find(s.key);
+        if (it != values.end()) p.set(s.key, it->second, true);
+        else if (s.fallback) p.set(s.key, *s.fallback, false);
+    }
+    BuildContext ctx{w.materials, ".", "out.h5", seed, ""};
+    f->make(p, ctx)->setup(w, false);
+    return world;
+}
+
+const std::map<std::string, ParamValue> kPipe = {
+    {"count", std::int64_t(300)}, {"material", std::string("m")},  {"region", std::string("cylinder")},
+    {"radius", 0.0127},           {"z_min", 0.0},                   {"z_max", 0.30},
+};
+
+std::map<std::string, ParamValue> with(std::map<std::string, ParamValue> base, const std::map<std::string, ParamValue>& more)
+{
+    for (const auto& [k, v] : more) base[k] = v;
+    return base;
+}
+
+} // namespace
+
+TEST(Insertion, TridisperseCountsAreExactAndNothingOverlaps)
+{
+    const auto w = insert(with(kPipe, {{"distribution", std::string("discrete")},
+                                        {"diameters", std::vector<double>{5.86e-3, 5.88e-3, 5.90e-3}},
+                                        {"fractions", std::vector<double>{0.25, 0.5, 0.25}}}));
+    std::map<double, int> count;
+    for (double r : w->particles.radius) ++count[2 * r];
+    EXPECT_EQ(count[5.86e-3], 75);
+    EXPECT_EQ(count[5.88e-3], 150);
+    EXPECT_EQ(count[5.90e-3], 75);
+    const auto& P = w->particles;
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        const Vec3& x = P.position[i];
+        EXPECT_LE(std::hypot(x.x, x.y), 0.0127 - P.radius[i] + 1e-15);
+        EXPECT_GE(x.z, P.radius[i]);
+        EXPECT_LE(x.z, 0.30 - P.radius[i]);
+        for (std::size_t j = i + 1; j < P.size(); ++j) EXPECT_GE(norm(x - P.position[j]), P.radius[i] + P.radius[j]);
+    }
+}
+
+TEST(Insertion, TheSeedDecidesEverything)
+{
+    const auto spec = with(kPipe, {{"diameter", 5.88e-3}});
+    EXPECT_EQ(insert(spec, 1)->particles.position, insert(spec, 1)->particles.position);
+    EXPECT_NE(insert(spec, 1)->particles.position, insert(spec, 2)->particles.position);
+}
+
+TEST(Insertion, BidisperseAndTruncatedDistributions)
+{
+    const auto b = insert(with(kPipe, {{"distribution", std::string("bidisperse")}, {"diameter", 5e-3}, {"spread", 0.2}}));
+    std::map<double, int> count;
+    for (double r : b->particles.radius) ++count[2 * r];
+    ASSERT_EQ(count.size(), 2u);
+    EXPECT_EQ(count.begin()->second, 150);
+    EXPECT_NEAR(count.begin()->first, 4e-3, 1e-15);
+    EXPECT_NEAR(count.rbegin()->first, 6e-3, 1e-15);
+
+    for (std::string dist : {"normal", "lognormal"}) {
+        const auto w = insert(with(kPipe, {{"distribution", dist}, {"diameter", 5e-3}, {"sigma", 0.5e-3},
+                                            {"min_diameter", 4e-3}, {"max_diameter", 6e-3}}));
+        double mean = 0.0;
+        for (double r : w->particles.radius) {
+            EXPECT_GE(2 * r, 4e-3);
+            EXPECT_LE(2 * r, 6e-3);
+            mean += 2 * r / 300.0;
+        }
+        // Truncation at +-2 sigma keeps the mean of the normal law (symmetric) and moves the
+        // lognormal's by under 2 %; the sampling error of 300 draws is 3 sigma / sqrt(300) = 87 um.
+        EXPECT_NEAR(mean, 5e-3, 0.15e-3) << dist;
+    }
+}
+
+TEST(Insertion, ARegionTooSmallSaysHowManyFit)
+{
+    try {
+        insert(with(kPipe, {{"diameter", 5.88e-3}, {"count", std::int64_t(3000)}, {"attempts", std::int64_t(2000)}}));
+        FAIL() << "accepted";
+    } catch (const SetupError& e) {
+        EXPECT_NE(std::string(e.what()).find("holds only"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("of the 3000"), std::string::npos) << e.what();
+    }
+}
