@@ -16,8 +16,8 @@ struct TempDir {
     std::filesystem::path path;
     explicit TempDir(const std::string& tag)
     {
-        path = std::filesystem::temp_directory_path() /
-               ("pellet-" + tag + "-" + std::to_string(std::random_device{}()));
+        path =
+            std::filesystem::temp_directory_path() / ("pellet-" + tag + "-" + std::to_string(std::random_device{}()));
         std::filesystem::create_directories(path);
     }
     ~TempDir() { std::filesystem::remove_all(path); }

@@ -1,5 +1,5 @@
-#include "pellet/engine/contact_model.hpp"
 #include "pellet/engine/material.hpp"
+#include "pellet/engine/contact_model.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -50,8 +50,8 @@ double thorntonGamma(double e)
     if (e >= 1.0) return 0.0;
     // Thornton, Cummins & Cleary, Powder Technol. 233 (2013) 30, eq. for gamma(e); coefficients
     // as in ../shared/docs/verification.md 1.2.
-    static constexpr double h[] = {-6.918798, -16.41105, 146.8049, -796.4559, 2928.711,
-                                   -7206.864, 11494.29,  -11342.18, 6276.757, -1489.915};
+    static constexpr double h[] = {-6.918798, -16.41105, 146.8049,  -796.4559, 2928.711,
+                                   -7206.864, 11494.29,  -11342.18, 6276.757,  -1489.915};
     double poly = 0.0;
     for (int k = 9; k >= 0; --k) poly = poly * e + h[k];
     const double alpha = e * poly;
@@ -80,7 +80,7 @@ CoefficientTable::CoefficientTable(const MaterialTable& materials, const Contact
                 c.tangentialDampingFactor = -2.0 * beta;
             } else {
                 c.dampingFactor = model.damping == NormalDamping::NonAttractive ? 2.0 * thorntonGamma(in.restitution)
-                                                                                 : -hertzFactor * beta;
+                                                                                : -hertzFactor * beta;
                 c.tangentialDampingFactor = -hertzFactor * beta;
             }
             c.friction = in.friction;

@@ -71,13 +71,20 @@ ParamSpec realListParam(std::string key, std::string unit, std::string doc, std:
 std::string typeName(ParamType t)
 {
     switch (t) {
-    case ParamType::Bool: return "boolean";
-    case ParamType::Int: return "integer";
-    case ParamType::Real: return "number";
-    case ParamType::String: return "string";
-    case ParamType::Vector: return "array of 3 numbers";
-    case ParamType::RealList: return "array of numbers";
-    case ParamType::StringList: return "array of strings";
+    case ParamType::Bool:
+        return "boolean";
+    case ParamType::Int:
+        return "integer";
+    case ParamType::Real:
+        return "number";
+    case ParamType::String:
+        return "string";
+    case ParamType::Vector:
+        return "array of 3 numbers";
+    case ParamType::RealList:
+        return "array of numbers";
+    case ParamType::StringList:
+        return "array of strings";
     }
     return "?";
 }

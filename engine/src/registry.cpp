@@ -13,10 +13,14 @@ std::uint16_t BuildContext::material(const std::string& key, const std::string& 
 std::string_view kindName(PluginKind k)
 {
     switch (k) {
-    case PluginKind::Insertion: return "insert";
-    case PluginKind::BodyForce: return "body force";
-    case PluginKind::Output: return "output";
-    case PluginKind::Checkpoint: return "checkpoint";
+    case PluginKind::Insertion:
+        return "insert";
+    case PluginKind::BodyForce:
+        return "body force";
+    case PluginKind::Output:
+        return "output";
+    case PluginKind::Checkpoint:
+        return "checkpoint";
     }
     return "?";
 }
@@ -32,15 +36,15 @@ RollingLaw rollingLaw(const std::string& s)
 
 std::vector<ParamSpec> rollingParams()
 {
-    return {stringParam("rolling", "rolling resistance: none, constant_torque (model A of Ai et al. 2011) or "
-                                   "spring_dashpot (elastic-plastic, model C of Ai et al. 2011)",
+    return {stringParam("rolling",
+                        "rolling resistance: none, constant_torque (model A of Ai et al. 2011) or "
+                        "spring_dashpot (elastic-plastic, model C of Ai et al. 2011)",
                         "none", {"none", "constant_torque", "spring_dashpot"}),
             realParam("rolling_damping", "-", "viscous damping ratio eta_r of the spring_dashpot rolling law", 0.3, 0.0,
                       1.0)};
 }
 
-template <class... Lists>
-std::vector<ParamSpec> join(std::vector<ParamSpec> a, const Lists&... more)
+template <class... Lists> std::vector<ParamSpec> join(std::vector<ParamSpec> a, const Lists&... more)
 {
     (a.insert(a.end(), more.begin(), more.end()), ...);
     return a;
@@ -87,7 +91,8 @@ void registerContactLaws(Registry& r)
 void registerWalls(Registry& r)
 {
     const double inf = std::numeric_limits<double>::infinity();
-    r.walls.add({"plane", "infinite plane; particles live on the side the normal points to",
+    r.walls.add({"plane",
+                 "infinite plane; particles live on the side the normal points to",
                  {vectorParam("point", "m", "a point of the plane", Vec3{}),
                   vectorParam("normal", "-", "normal pointing into the granular domain (normalised)", std::nullopt),
                   stringParam("material", "material of the wall", std::nullopt)},
@@ -96,7 +101,8 @@ void registerWalls(Registry& r)
                      return std::make_unique<PlaneWall>(p.vector("point"), p.vector("normal"),
                                                         ctx.material("material", p.string("material")));
                  }});
-    r.walls.add({"cylinder", "inner surface of a cylinder; finite when axial_min or axial_max is set",
+    r.walls.add({"cylinder",
+                 "inner surface of a cylinder; finite when axial_min or axial_max is set",
                  {vectorParam("axis_point", "m", "a point on the axis", Vec3{}),
                   vectorParam("axis", "-", "direction of the axis (normalised)", Vec3{0, 0, 1}),
                   realParam("radius", "m", "inner radius", std::nullopt, 0.0, inf, true),

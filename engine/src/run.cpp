@@ -35,8 +35,10 @@ RunOutcome runStages(World& world, const std::vector<Stage>& stages, bool restar
     for (auto& p : world.plugins) p->start(world);
 
     std::uint64_t remainingSteps = 0; // upper bound, for the ETA
-    for (std::size_t k = world.run.stage; k < stages.size(); ++k) remainingSteps += stageSteps(stages[k], world.settings.dt);
-    if (world.run.stage < stages.size()) remainingSteps -= std::min(remainingSteps, world.step - world.run.stageStartStep);
+    for (std::size_t k = world.run.stage; k < stages.size(); ++k)
+        remainingSteps += stageSteps(stages[k], world.settings.dt);
+    if (world.run.stage < stages.size())
+        remainingSteps -= std::min(remainingSteps, world.step - world.run.stageStartStep);
 
     RunOutcome out;
     auto lastReport = Clock::now();
@@ -55,7 +57,8 @@ RunOutcome runStages(World& world, const std::vector<Stage>& stages, bool restar
         for (;;) {
             const std::uint64_t inStage = world.step - world.run.stageStartStep;
             if (inStage >= steps || conditionMet(world, stage, inStage)) break;
-            if (stopRequested()) return finish(RunStatus::Interrupted, "interrupted at t = " + std::to_string(world.time) + " s");
+            if (stopRequested())
+                return finish(RunStatus::Interrupted, "interrupted at t = " + std::to_string(world.time) + " s");
             if (!world.advance()) return finish(RunStatus::Failed, *world.failure());
             if (remainingSteps > 0) --remainingSteps;
             if (progress && (world.step & 63) == 0) {

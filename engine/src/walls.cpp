@@ -29,7 +29,8 @@ std::string PlaneWall::describe() const { return "plane through " + str(mPoint) 
 
 CylinderWall::CylinderWall(const Vec3& axisPoint, const Vec3& axis, double radius, std::uint16_t material, double sMin,
                            double sMax)
-    : Wall(material), mAxisPoint(axisPoint), mAxis(unit(axis, "cylinder axis")), mRadius(radius), mSMin(sMin), mSMax(sMax)
+    : Wall(material), mAxisPoint(axisPoint), mAxis(unit(axis, "cylinder axis")), mRadius(radius), mSMin(sMin),
+      mSMax(sMax)
 {
 }
 

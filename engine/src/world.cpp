@@ -23,7 +23,6 @@ constexpr std::size_t kGrain = kParallelGrain;
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-
 std::uint64_t canonicalKey(ParticleId a, ParticleId b)
 {
     return a < b ? (std::uint64_t(a) << 32) | b : (std::uint64_t(b) << 32) | a;
@@ -175,8 +174,8 @@ struct CellGrid {
         cellOf.resize(n);
         start.assign(ncell + 1, 0);
         for (std::size_t i = 0; i < n; ++i) {
-            cellOf[i] = std::uint32_t(linear(coord(x[i].x - origin.x, nx), coord(x[i].y - origin.y, ny),
-                                             coord(x[i].z - origin.z, nz)));
+            cellOf[i] = std::uint32_t(
+                linear(coord(x[i].x - origin.x, nx), coord(x[i].y - origin.y, ny), coord(x[i].z - origin.z, nz)));
             ++start[cellOf[i] + 1];
         }
         std::partial_sum(start.begin(), start.end(), start.begin());
@@ -191,8 +190,7 @@ struct CellGrid {
     std::int64_t linear(std::int64_t ix, std::int64_t iy, std::int64_t iz) const { return (iz * ny + iy) * nx + ix; }
 
     /// Calls f(j) for every particle in the 27 cells around particle i's cell.
-    template <class F>
-    void forNeighborCells(std::uint32_t c, F&& f) const
+    template <class F> void forNeighborCells(std::uint32_t c, F&& f) const
     {
         const std::int64_t ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
         for (std::int64_t dz = -1; dz <= 1; ++dz) {
@@ -410,8 +408,8 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
                     g.rEff = P.radius[i];
                     g.mEff = P.mass[i];
                     g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
-                    const ContactForce f = evaluateContact<N, D, R>(
-                        model, coeff(P.material[i], walls[w]->material()), g, c.history[i], dt);
+                    const ContactForce f = evaluateContact<N, D, R>(model, coeff(P.material[i], walls[w]->material()),
+                                                                    g, c.history[i], dt);
                     P.force[i] += f.force;
                     P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
                     c.force[i] = f.force;
@@ -440,14 +438,19 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
 }
 
 /// Calls f.template operator()<N, D, R>() with the model's parts as compile-time values.
-template <class F>
-void dispatch(const ContactModel& m, F&& f)
+template <class F> void dispatch(const ContactModel& m, F&& f)
 {
     auto withRolling = [&]<NormalLaw N, NormalDamping D>() {
         switch (m.rolling) {
-        case RollingLaw::None: f.template operator()<N, D, RollingLaw::None>(); break;
-        case RollingLaw::ConstantTorque: f.template operator()<N, D, RollingLaw::ConstantTorque>(); break;
-        case RollingLaw::SpringDashpot: f.template operator()<N, D, RollingLaw::SpringDashpot>(); break;
+        case RollingLaw::None:
+            f.template operator()<N, D, RollingLaw::None>();
+            break;
+        case RollingLaw::ConstantTorque:
+            f.template operator()<N, D, RollingLaw::ConstantTorque>();
+            break;
+        case RollingLaw::SpringDashpot:
+            f.template operator()<N, D, RollingLaw::SpringDashpot>();
+            break;
         }
     };
     if (m.normal == NormalLaw::Linear)

@@ -108,9 +108,9 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
     P.flags.assign(flags.begin(), flags.end());
     P.nextId = ParticleId(h5::readAttribute<std::uint64_t>(s, "next_id"));
     const std::size_t n = P.position.size();
-    for (std::size_t len : {P.velocity.size(), P.omega.size(), P.force.size(), P.torque.size(), P.radius.size(),
-                            P.mass.size(), P.invMass.size(), P.invInertia.size(), P.id.size(), P.material.size(),
-                            P.flags.size()})
+    for (std::size_t len :
+         {P.velocity.size(), P.omega.size(), P.force.size(), P.torque.size(), P.radius.size(), P.mass.size(),
+          P.invMass.size(), P.invInertia.size(), P.id.size(), P.material.size(), P.flags.size()})
         if (len != n) throw std::runtime_error(path.string() + ": particle columns of different lengths");
     for (auto m : P.material)
         if (m >= w.materials.size()) throw std::runtime_error(path.string() + ": material index out of range");
@@ -136,7 +136,8 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
     RestoredState r;
     r.dt = h5::readAttribute<double>(s, "dt");
     r.referencePositions = h5::readVec3(s, "reference_position");
-    if (r.referencePositions.size() != n) throw std::runtime_error(path.string() + ": reference positions size mismatch");
+    if (r.referencePositions.size() != n)
+        throw std::runtime_error(path.string() + ": reference positions size mismatch");
     r.contacts = std::move(saved);
     r.neighborBuilds = h5::readAttribute<std::uint64_t>(s, "neighbor_builds");
     return r;

@@ -28,7 +28,8 @@ private:
 void registerGravity(Registry& r)
 {
     r.plugins[PluginKind::BodyForce].add(
-        {"gravity", "uniform gravitational acceleration",
+        {"gravity",
+         "uniform gravitational acceleration",
          {vectorParam("acceleration", "m/s^2", "gravitational acceleration vector", Vec3{0.0, 0.0, -9.81})},
          [](const Params& p, const BuildContext&) -> std::unique_ptr<Plugin> {
              return std::make_unique<Gravity>(p.vector("acceleration"));

@@ -79,8 +79,7 @@ template <> inline hid_t nativeType<std::uint8_t>() { return H5T_NATIVE_UINT8; }
 template <> inline hid_t nativeType<std::int64_t>() { return H5T_NATIVE_INT64; }
 
 /// Writes a dataset of rows x cols values (cols = 1: one dimension).
-template <class T>
-void write(hid_t parent, const std::string& name, const T* data, hsize_t rows, hsize_t cols = 1)
+template <class T> void write(hid_t parent, const std::string& name, const T* data, hsize_t rows, hsize_t cols = 1)
 {
     const hsize_t dims[2] = {rows, cols};
     Handle space(check(H5Screate_simple(cols == 1 ? 1 : 2, dims, nullptr), "create space"), H5Sclose);
@@ -95,8 +94,7 @@ void write(hid_t parent, const std::string& name, const T* data, hsize_t rows, h
                H5Dclose);
     if (rows * cols > 0) check(H5Dwrite(set, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "write " + name);
 }
-template <class T>
-void write(hid_t parent, const std::string& name, const std::vector<T>& v)
+template <class T> void write(hid_t parent, const std::string& name, const std::vector<T>& v)
 {
     write(parent, name, v.data(), v.size());
 }
@@ -118,8 +116,7 @@ inline std::pair<hsize_t, hsize_t> shape(hid_t parent, const std::string& name)
     return {dims[0], rank == 1 ? 1 : dims[1]};
 }
 
-template <class T>
-std::vector<T> read(hid_t parent, const std::string& name, hsize_t expectCols = 1)
+template <class T> std::vector<T> read(hid_t parent, const std::string& name, hsize_t expectCols = 1)
 {
     const auto [rows, cols] = shape(parent, name);
     if (cols != expectCols)
@@ -127,8 +124,7 @@ std::vector<T> read(hid_t parent, const std::string& name, hsize_t expectCols = 
                                  std::to_string(expectCols));
     std::vector<T> out(rows * cols);
     Handle set(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), H5Dclose);
-    if (!out.empty())
-        check(H5Dread(set, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
+    if (!out.empty()) check(H5Dread(set, nativeType<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), "read " + name);
     return out;
 }
 inline std::vector<Vec3> readVec3(hid_t parent, const std::string& name)
@@ -149,8 +145,7 @@ inline void attribute(hid_t obj, const std::string& name, const std::string& val
                 H5Aclose);
     check(H5Awrite(attr, type, value.c_str()), "write attribute " + name);
 }
-template <class T>
-void attribute(hid_t obj, const std::string& name, T value)
+template <class T> void attribute(hid_t obj, const std::string& name, T value)
 {
     Handle space(H5Screate(H5S_SCALAR), H5Sclose);
     Handle attr(check(H5Acreate2(obj, name.c_str(), nativeType<T>(), space, H5P_DEFAULT, H5P_DEFAULT),
@@ -168,8 +163,7 @@ inline void attribute(hid_t obj, const std::string& name, const Vec3& v)
     check(H5Awrite(attr, H5T_NATIVE_DOUBLE, &v), "write attribute " + name);
 }
 
-template <class T>
-T readAttribute(hid_t obj, const std::string& name)
+template <class T> T readAttribute(hid_t obj, const std::string& name)
 {
     Handle attr(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
     T value{};

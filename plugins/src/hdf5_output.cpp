@@ -76,9 +76,10 @@ public:
         if (mSeries.empty() || mSeries.back().step != w.step) sample(w);
         writeSeries(w.walls.size());
         auto meta = h5::openGroup(mFile, "pellet");
-        h5::attribute(meta, "status", std::string(status == RunStatus::Completed ? "completed"
-                                                  : status == RunStatus::Failed  ? "failed"
-                                                                                 : "interrupted"));
+        h5::attribute(meta, "status",
+                      std::string(status == RunStatus::Completed ? "completed"
+                                  : status == RunStatus::Failed  ? "failed"
+                                                                 : "interrupted"));
         if (w.failure()) h5::attribute(meta, "failure", *w.failure());
         if (status == RunStatus::Completed) h5::attribute(meta, "complete", std::uint8_t(1));
         meta.reset();
@@ -165,7 +166,7 @@ private:
         auto pp = h5::createGroup(g, "contacts");
         h5::write(pp, "id_a", a);
         h5::write(pp, "id_b", b);
-        h5::write(pp, "force", f); // on a, by b
+        h5::write(pp, "force", f);  // on a, by b
         h5::write(pp, "normal", n); // from b to a
         h5::write(pp, "normal_force", fn);
         h5::write(pp, "overlap", overlap);
@@ -187,7 +188,7 @@ private:
         auto pw = h5::createGroup(g, "wall_contacts");
         h5::write(pw, "id", id);
         h5::write(pw, "wall", wall);
-        h5::write(pw, "force", f); // on the particle, by the wall
+        h5::write(pw, "force", f);  // on the particle, by the wall
         h5::write(pw, "normal", n); // from the wall to the particle
         h5::write(pw, "normal_force", fn);
         h5::write(pw, "overlap", overlap);
@@ -232,10 +233,12 @@ private:
         for (const auto& s : mSnapshots) {
             const std::string at = h5name + ":/snapshots/" + s.group + "/";
             const std::size_t n = s.particles;
-            x << "   <Grid Name=\"" << s.group << "\">\n    <Time Value=\"" << std::setprecision(17) << s.time << "\"/>\n"
+            x << "   <Grid Name=\"" << s.group << "\">\n    <Time Value=\"" << std::setprecision(17) << s.time
+              << "\"/>\n"
               << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\"/>\n"
               << "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << n
-              << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at << "position</DataItem></Geometry>\n";
+              << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at
+              << "position</DataItem></Geometry>\n";
             auto attr = [&](const char* name, const char* type, const char* dims, const char* num, int prec) {
                 x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << type << "\" Center=\"Node\">"
                   << "<DataItem Dimensions=\"" << n << dims << "\" NumberType=\"" << num << "\" Precision=\"" << prec
@@ -267,7 +270,9 @@ void checkWritable(const std::filesystem::path& path, const std::string& key)
 {
     const auto probe = path.string() + ".partial";
     std::FILE* f = std::fopen(probe.c_str(), "ab");
-    if (!f) throw ParamError(key, "cannot write the output file '" + path.string() + "' (its folder is missing or not writable)");
+    if (!f)
+        throw ParamError(key, "cannot write the output file '" + path.string() +
+                                  "' (its folder is missing or not writable)");
     std::fclose(f);
     std::filesystem::remove(probe);
 }
@@ -277,8 +282,10 @@ void registerHdf5Output(Registry& r)
     r.plugins[PluginKind::Output].add(
         {"hdf5",
          "snapshots, contact lists and time series in one HDF5 file with an XDMF sidecar (docs/output.md)",
-         {stringParam("file", "output file; the command line's --out wins; default: the scene's name with .h5, "
-                              "in the current folder", std::string{}),
+         {stringParam("file",
+                      "output file; the command line's --out wins; default: the scene's name with .h5, "
+                      "in the current folder",
+                      std::string{}),
           realParam("snapshot_interval", "s", "simulated time between snapshots", 0.05, 0.0, 1e30, true),
           realParam("timeseries_interval", "s", "simulated time between time-series samples", 1e-3, 0.0, 1e30, true),
           boolParam("contacts", "write the contact lists with each snapshot", true)},

@@ -76,8 +76,9 @@ std::vector<double> drawDiameters(const SizeSpec& s, std::size_t n, Random& rng)
     if (s.distribution == "mono") {
         d.assign(n, s.diameter);
     } else if (s.distribution == "discrete" || s.distribution == "bidisperse") {
-        const auto sizes = s.distribution == "discrete" ? s.diameters
-                                                        : std::vector<double>{s.diameter * (1 - s.spread), s.diameter * (1 + s.spread)};
+        const auto sizes = s.distribution == "discrete"
+                               ? s.diameters
+                               : std::vector<double>{s.diameter * (1 - s.spread), s.diameter * (1 + s.spread)};
         const auto fractions = s.distribution == "discrete" ? s.fractions : std::vector<double>{0.5, 0.5};
         const auto counts = classCounts(fractions, n);
         for (std::size_t k = 0; k < sizes.size(); ++k) d.insert(d.end(), counts[k], sizes[k]);
@@ -126,7 +127,8 @@ private:
     }
     static std::uint64_t key(const std::array<std::int64_t, 3>& c)
     {
-        return (std::uint64_t(c[0] & 0x1fffff) << 42) | (std::uint64_t(c[1] & 0x1fffff) << 21) | std::uint64_t(c[2] & 0x1fffff);
+        return (std::uint64_t(c[0] & 0x1fffff) << 42) | (std::uint64_t(c[1] & 0x1fffff) << 21) |
+               std::uint64_t(c[2] & 0x1fffff);
     }
     double mCell;
     std::vector<std::pair<Vec3, double>> mSpheres;
@@ -135,9 +137,9 @@ private:
 
 struct Region {
     bool cylinder = false;
-    Vec3 lo, hi;          // box
-    Vec3 center;          // cylinder axis through (center.x, center.y), along z
-    double radius = 0.0;  // cylinder
+    Vec3 lo, hi;         // box
+    Vec3 center;         // cylinder axis through (center.x, center.y), along z
+    double radius = 0.0; // cylinder
     double zMin = 0.0, zMax = 0.0;
 
     bool holds(double r) const
@@ -147,14 +149,16 @@ struct Region {
     }
     Vec3 sample(double r, Random& rng) const
     {
-        if (!cylinder) return {rng.uniform(lo.x + r, hi.x - r), rng.uniform(lo.y + r, hi.y - r), rng.uniform(lo.z + r, hi.z - r)};
+        if (!cylinder)
+            return {rng.uniform(lo.x + r, hi.x - r), rng.uniform(lo.y + r, hi.y - r), rng.uniform(lo.z + r, hi.z - r)};
         const double reach = radius - r;
         const double rho = reach * std::sqrt(rng.uniform()), phi = 2 * std::numbers::pi * rng.uniform();
         return {center.x + rho * std::cos(phi), center.y + rho * std::sin(phi), rng.uniform(zMin + r, zMax - r)};
     }
     double volume() const
     {
-        return cylinder ? std::numbers::pi * radius * radius * (zMax - zMin) : (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
+        return cylinder ? std::numbers::pi * radius * radius * (zMax - zMin)
+                        : (hi.x - lo.x) * (hi.y - lo.y) * (hi.z - lo.z);
     }
 };
 
@@ -245,12 +249,12 @@ public:
             std::istringstream in(s);
             long id;
             ParticleInit p;
-            if (!(in >> id >> p.position.x >> p.position.y >> p.position.z >> p.radius >> p.velocity.x >> p.velocity.y >>
-                  p.velocity.z) ||
+            if (!(in >> id >> p.position.x >> p.position.y >> p.position.z >> p.radius >> p.velocity.x >>
+                  p.velocity.y >> p.velocity.z) ||
                 !(p.radius > 0.0)) {
                 gzclose(f);
                 throw SetupError("insertion: " + mPath + ":" + std::to_string(line) +
-                                         ": expected id,x,y,z,radius,vx,vy,vz with radius > 0");
+                                 ": expected id,x,y,z,radius,vx,vy,vz with radius > 0");
             }
             p.density = mDensity;
             p.material = mMaterial;
@@ -286,10 +290,12 @@ SizeSpec sizeSpec(const Params& p)
     if (s.distribution == "discrete") {
         if (s.diameters.empty()) throw ParamError("diameters", "distribution 'discrete' needs a list of diameters");
         if (s.fractions.size() != s.diameters.size())
-            throw ParamError("fractions", "needs one fraction per diameter (" + std::to_string(s.diameters.size()) + ")");
+            throw ParamError("fractions",
+                             "needs one fraction per diameter (" + std::to_string(s.diameters.size()) + ")");
         double sum = 0.0;
         for (double f : s.fractions) sum += f;
-        if (std::abs(sum - 1.0) > 1e-9) throw ParamError("fractions", "fractions must add up to 1 (they add up to " + std::to_string(sum) + ")");
+        if (std::abs(sum - 1.0) > 1e-9)
+            throw ParamError("fractions", "fractions must add up to 1 (they add up to " + std::to_string(sum) + ")");
     }
     if (s.distribution == "bidisperse" && !(s.spread > 0.0 && s.spread < 1.0))
         throw ParamError("spread", "distribution 'bidisperse' needs 0 < spread < 1");
@@ -315,15 +321,16 @@ void registerInsertion(Registry& r)
          {intParam("count", "number of particles", std::nullopt, 1, 1e8),
           stringParam("material", "material of the particles", std::nullopt),
           stringParam("region", "shape of the region the centres are drawn in", "box", {"box", "cylinder"}),
-          vectorParam("min", "m", "box: lower corner", Vec3{}),
-          vectorParam("max", "m", "box: upper corner", Vec3{}),
+          vectorParam("min", "m", "box: lower corner", Vec3{}), vectorParam("max", "m", "box: upper corner", Vec3{}),
           vectorParam("center", "m", "cylinder: a point of its (vertical) axis; z is ignored", Vec3{}),
-          realParam("radius", "m", "cylinder: radius", 0.0, 0.0),
-          realParam("z_min", "m", "cylinder: bottom", 0.0),
+          realParam("radius", "m", "cylinder: radius", 0.0, 0.0), realParam("z_min", "m", "cylinder: bottom", 0.0),
           realParam("z_max", "m", "cylinder: top", 0.0),
-          stringParam("distribution", "size distribution", "mono", {"mono", "discrete", "bidisperse", "normal", "lognormal"}),
-          realParam("diameter", "m", "mono: the diameter; bidisperse: the mean d of d(1 +- spread); normal and "
-                                     "lognormal: the mean diameter", 0.0, 0.0),
+          stringParam("distribution", "size distribution", "mono",
+                      {"mono", "discrete", "bidisperse", "normal", "lognormal"}),
+          realParam("diameter", "m",
+                    "mono: the diameter; bidisperse: the mean d of d(1 +- spread); normal and "
+                    "lognormal: the mean diameter",
+                    0.0, 0.0),
           realListParam("diameters", "m", "discrete: the diameters", std::vector<double>{}, 0.0, kInf, true),
           realListParam("fractions", "-", "discrete: number fraction of each diameter (adding up to 1)",
                         std::vector<double>{}, 0.0, 1.0),

@@ -27,10 +27,14 @@ std::string json(const std::string& s)
 {
     std::string o = "\"";
     for (char c : s) {
-        if (c == '"' || c == '\\') o += '\\', o += c;
-        else if (c == '\n') o += "\\n";
-        else if (static_cast<unsigned char>(c) < 0x20) o += ' ';
-        else o += c;
+        if (c == '"' || c == '\\')
+            o += '\\', o += c;
+        else if (c == '\n')
+            o += "\\n";
+        else if (static_cast<unsigned char>(c) < 0x20)
+            o += ' ';
+        else
+            o += c;
     }
     return o + "\"";
 }
@@ -45,9 +49,12 @@ std::string hex(std::uint64_t h)
 std::string duration(double seconds)
 {
     std::ostringstream s;
-    if (seconds < 120) s << std::fixed << std::setprecision(0) << seconds << " s";
-    else if (seconds < 7200) s << std::fixed << std::setprecision(1) << seconds / 60 << " min";
-    else s << std::fixed << std::setprecision(1) << seconds / 3600 << " h";
+    if (seconds < 120)
+        s << std::fixed << std::setprecision(0) << seconds << " s";
+    else if (seconds < 7200)
+        s << std::fixed << std::setprecision(1) << seconds / 60 << " min";
+    else
+        s << std::fixed << std::setprecision(1) << seconds / 3600 << " h";
     return s.str();
 }
 
@@ -58,13 +65,14 @@ void printScales(std::ostream& o, const Scene& sc)
     o << std::setprecision(4);
     o << "  particles          " << w.particles.size() << " (" << w.materials.size() << " materials, " << w.walls.size()
       << " walls)\n"
-      << "  contact law        " << (w.contactModel.normal == NormalLaw::Hertz ? "hertz_mindlin" : "linear_spring_dashpot")
-      << "\n"
+      << "  contact law        "
+      << (w.contactModel.normal == NormalLaw::Hertz ? "hertz_mindlin" : "linear_spring_dashpot") << "\n"
       << "  dt                 " << w.settings.dt << " s" << (sc.requestedDt ? " (requested)" : " (automatic)") << "\n"
       << "  Rayleigh time t_R  " << s.rayleighTime << " s  (dt = " << w.settings.dt / s.rayleighTime << " t_R)\n"
       << "  contact time t_c   " << s.contactTime << " s at " << sc.policy.impactSpeed << " m/s, " << s.criticalPair
       << "  (" << s.contactTime / w.settings.dt << " steps per contact)\n"
-      << "  max overlap        " << 100 * s.maxOverlapRatio << " % of d expected at " << sc.policy.impactSpeed << " m/s\n"
+      << "  max overlap        " << 100 * s.maxOverlapRatio << " % of d expected at " << sc.policy.impactSpeed
+      << " m/s\n"
       << "  stability limit    " << stableTimeStepLimit(s) << " s\n"
       << "  skin               " << w.settings.skin << " m\n";
 }
@@ -84,8 +92,8 @@ int check(const std::string& path)
     printScales(std::cout, sc);
     double total = 0.0;
     for (const auto& st : sc.stages) total += st.duration;
-    std::cout << "  stages             " << sc.stages.size() << ", at most " << total << " s = "
-              << std::uint64_t(total / sc.world->settings.dt) << " steps\n"
+    std::cout << "  stages             " << sc.stages.size() << ", at most " << total
+              << " s = " << std::uint64_t(total / sc.world->settings.dt) << " steps\n"
               << "  memory estimate    " << memoryEstimate(*sc.world) / 1048576.0 << " MiB\n"
               << "  output             " << (sc.hasOutput ? sc.outputPath.string() : "(none)") << "\n";
     return 0;
@@ -102,9 +110,12 @@ void printInfo(bool markdown)
             return s.str();
         }
         const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
-        if (lo && hi) s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
-        else if (lo) s << (p.minExclusive ? "> " : ">= ") << p.min;
-        else if (hi) s << "<= " << p.max;
+        if (lo && hi)
+            s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
+        else if (lo)
+            s << (p.minExclusive ? "> " : ">= ") << p.min;
+        else if (hi)
+            s << "<= " << p.max;
         return s.str();
     };
     auto value = [](const ParamValue& v) {
@@ -113,15 +124,20 @@ void printInfo(bool markdown)
         std::visit(
             [&](const auto& x) {
                 using T = std::decay_t<decltype(x)>;
-                if constexpr (std::is_same_v<T, bool>) s << (x ? "true" : "false");
-                else if constexpr (std::is_same_v<T, std::string>) s << '"' << x << '"';
-                else if constexpr (std::is_same_v<T, Vec3>) s << '[' << x.x << ", " << x.y << ", " << x.z << ']';
+                if constexpr (std::is_same_v<T, bool>)
+                    s << (x ? "true" : "false");
+                else if constexpr (std::is_same_v<T, std::string>)
+                    s << '"' << x << '"';
+                else if constexpr (std::is_same_v<T, Vec3>)
+                    s << '[' << x.x << ", " << x.y << ", " << x.z << ']';
                 else if constexpr (std::is_same_v<T, std::vector<double>>) {
                     s << '[';
                     for (std::size_t k = 0; k < x.size(); ++k) s << (k ? ", " : "") << x[k];
                     s << ']';
-                } else if constexpr (std::is_same_v<T, std::vector<std::string>>) s << "[...]";
-                else s << x;
+                } else if constexpr (std::is_same_v<T, std::vector<std::string>>)
+                    s << "[...]";
+                else
+                    s << x;
             },
             v);
         return s.str();
@@ -133,7 +149,9 @@ void printInfo(bool markdown)
             std::cout << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
             for (const auto& p : params)
                 std::cout << "| `" << p.key << "` | " << typeName(p.type) << " | " << (p.unit.empty() ? "" : p.unit)
-                          << " | " << (p.fallback ? "`" + value(*p.fallback) + "`" : (p.optional ? "(see meaning)" : "**required**"))
+                          << " | "
+                          << (p.fallback ? "`" + value(*p.fallback) + "`"
+                                         : (p.optional ? "(see meaning)" : "**required**"))
                           << " | " << range(p) << " | " << p.doc << " |\n";
         } else {
             std::cout << "  " << title << ": " << doc << "\n";
@@ -144,19 +162,25 @@ void printInfo(bool markdown)
         }
     };
     if (markdown) {
-        std::cout << "# TOML reference\n\nGenerated by `pellet info --markdown` from the declarations in the code (do not "
-                     "edit by hand; `tests/scenarios` checks that this file is current). SI units throughout.\n\n"
-                     "## The scene's own tables\n";
+        std::cout
+            << "# TOML reference\n\nGenerated by `pellet info --markdown` from the declarations in the code (do not "
+               "edit by hand; `tests/scenarios` checks that this file is current). SI units throughout.\n\n"
+               "## The scene's own tables\n";
     } else {
         std::cout << "pellet " << pelletVersion() << "\nthreads available: " << tbb::info::default_concurrency()
                   << "\n\nscene tables:\n";
     }
     for (const auto& t : sceneTables()) table(t.table, t.doc, t.params);
-    if (markdown) std::cout << "\n## `[contact]`: the contact law (key `law`, default `hertz_mindlin`)\n";
-    else std::cout << "\ncontact laws ([contact] law = ...):\n";
-    for (const auto& [name, f] : r.contactLaws.all()) table(markdown ? "law = \"" + name + "\"" : name, f.doc, f.params);
-    if (markdown) std::cout << "\n## `[[wall]]`: walls (key `type`)\n";
-    else std::cout << "\nwalls ([[wall]] type = ...):\n";
+    if (markdown)
+        std::cout << "\n## `[contact]`: the contact law (key `law`, default `hertz_mindlin`)\n";
+    else
+        std::cout << "\ncontact laws ([contact] law = ...):\n";
+    for (const auto& [name, f] : r.contactLaws.all())
+        table(markdown ? "law = \"" + name + "\"" : name, f.doc, f.params);
+    if (markdown)
+        std::cout << "\n## `[[wall]]`: walls (key `type`)\n";
+    else
+        std::cout << "\nwalls ([[wall]] type = ...):\n";
     for (const auto& [name, f] : r.walls.all()) table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
     const std::pair<PluginKind, const char*> kinds[] = {{PluginKind::Insertion, "[[insert]]"},
                                                         {PluginKind::BodyForce, "[gravity]"},
@@ -165,16 +189,19 @@ void printInfo(bool markdown)
     for (const auto& [kind, label] : kinds) {
         auto it = r.plugins.find(kind);
         if (it == r.plugins.end()) continue;
-        if (markdown) std::cout << "\n## `" << label << "`: " << kindName(kind) << " plugins (key `type`)\n";
-        else std::cout << "\n" << kindName(kind) << " plugins (" << label << " type = ...):\n";
-        for (const auto& [name, f] : it->second.all()) table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
+        if (markdown)
+            std::cout << "\n## `" << label << "`: " << kindName(kind) << " plugins (key `type`)\n";
+        else
+            std::cout << "\n" << kindName(kind) << " plugins (" << label << " type = ...):\n";
+        for (const auto& [name, f] : it->second.all())
+            table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
     }
 }
 
 void onSignal(int) { stopRequested() = true; }
 
-int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet, const std::string& logPath,
-        std::size_t threads)
+int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet,
+        const std::string& logPath, std::size_t threads)
 {
     std::ofstream log;
     if (!logPath.empty()) {
@@ -190,16 +217,17 @@ int run(const std::string& path, const std::string& out, const std::string& rest
                       << p.stageEnd << " s)  step " << p.step << "  " << std::setprecision(3) << p.stepsPerSecond
                       << " steps/s  KE " << p.kineticEnergy << " J  ETA " << duration(p.etaSeconds) << std::endl;
         if (log)
-            log << "{\"event\":\"progress\",\"stage\":" << json(p.stage) << ",\"time\":" << p.time << ",\"step\":" << p.step
-                << ",\"steps_per_second\":" << p.stepsPerSecond << ",\"kinetic_energy\":" << p.kineticEnergy
-                << ",\"eta_seconds\":" << p.etaSeconds << "}" << std::endl;
+            log << "{\"event\":\"progress\",\"stage\":" << json(p.stage) << ",\"time\":" << p.time
+                << ",\"step\":" << p.step << ",\"steps_per_second\":" << p.stepsPerSecond
+                << ",\"kinetic_energy\":" << p.kineticEnergy << ",\"eta_seconds\":" << p.etaSeconds << "}" << std::endl;
     };
 
     Scene sc = loadPrepared(path, opt, true);
     World& w = *sc.world;
     if (!quiet) {
-        std::cout << "pellet " << pelletVersion() << ": " << path << (restart.empty() ? "" : " (restart from " + restart + ")")
-                  << ", " << threads << " thread" << (threads == 1 ? "" : "s") << "\n";
+        std::cout << "pellet " << pelletVersion() << ": " << path
+                  << (restart.empty() ? "" : " (restart from " + restart + ")") << ", " << threads << " thread"
+                  << (threads == 1 ? "" : "s") << "\n";
         printScales(std::cout, sc);
         std::cout << std::flush;
     }
@@ -215,12 +243,14 @@ int run(const std::string& path, const std::string& out, const std::string& rest
         std::ostream& os = o.status == RunStatus::Completed ? std::cout : std::cerr;
         os << std::setprecision(6) << (o.status == RunStatus::Failed ? "error: run failed: " : "") << o.message << "\n";
         if (o.status == RunStatus::Failed)
-            os << "  suggested dt: " << automaticTimeStep(sc.scales, sc.policy) << " s (now " << w.settings.dt << " s)\n";
+            os << "  suggested dt: " << automaticTimeStep(sc.scales, sc.policy) << " s (now " << w.settings.dt
+               << " s)\n";
     }
     if (!quiet) {
         std::cout << std::setprecision(6) << "summary\n"
-                  << "  steps              " << w.step << " in " << o.wallSeconds << " s wall (" << steps / o.wallSeconds
-                  << " steps/s, " << steps * double(w.particles.size()) / o.wallSeconds << " particle-steps/s)\n"
+                  << "  steps              " << w.step << " in " << o.wallSeconds << " s wall ("
+                  << steps / o.wallSeconds << " steps/s, " << steps * double(w.particles.size()) / o.wallSeconds
+                  << " particle-steps/s)\n"
                   << "  kinetic energy     " << w.kineticEnergy() << " J\n"
                   << "  contacts           " << w.touchingPairs() << " particle-particle\n";
         for (std::size_t k = 0; k < w.walls.size(); ++k) {
@@ -229,21 +259,29 @@ int run(const std::string& path, const std::string& out, const std::string& rest
                       << w.walls[k]->describe() << ")\n";
         }
         std::cout << "  neighbour builds   " << w.profile.neighborBuilds << "\n  phases [s]        ";
-        for (int p = 0; p < Profile::Count; ++p) std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds[std::size_t(p)];
+        for (int p = 0; p < Profile::Count; ++p)
+            std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds[std::size_t(p)];
         std::cout << "\n  state hash         " << hex(w.stateHash()) << "\n";
         if (sc.hasOutput)
             std::cout << "  output             "
-                      << (o.status == RunStatus::Completed ? sc.outputPath.string() : sc.outputPath.string() + ".partial (incomplete)")
+                      << (o.status == RunStatus::Completed ? sc.outputPath.string()
+                                                           : sc.outputPath.string() + ".partial (incomplete)")
                       << "\n";
     }
     if (log)
-        log << "{\"event\":\"finish\",\"status\":" << json(o.status == RunStatus::Completed ? "completed" : o.status == RunStatus::Failed ? "failed" : "interrupted")
+        log << "{\"event\":\"finish\",\"status\":"
+            << json(o.status == RunStatus::Completed ? "completed"
+                    : o.status == RunStatus::Failed  ? "failed"
+                                                     : "interrupted")
             << ",\"message\":" << json(o.message) << ",\"steps\":" << w.step << ",\"wall_seconds\":" << o.wallSeconds
             << ",\"state_hash\":\"" << hex(w.stateHash()) << "\"}" << std::endl;
     switch (o.status) {
-    case RunStatus::Completed: return 0;
-    case RunStatus::Failed: return kExitFailed;
-    case RunStatus::Interrupted: return kExitInterrupted;
+    case RunStatus::Completed:
+        return 0;
+    case RunStatus::Failed:
+        return kExitFailed;
+    case RunStatus::Interrupted:
+        return kExitInterrupted;
     }
     return 1;
 }

@@ -28,22 +28,25 @@ ParamSpec optionalParam(ParamSpec s)
 
 std::vector<ParamSpec> sceneParams()
 {
-    return {stringParam("name", "name of the scene, used for default output names; default: the file's stem", std::string{}),
+    return {stringParam("name", "name of the scene, used for default output names; default: the file's stem",
+                        std::string{}),
             stringParam("description", "free text", std::string{}),
             intParam("seed", "seed of every random choice (insertion)", 1, 0, 9.2e18)};
 }
 
 std::vector<ParamSpec> timeParams()
 {
-    return {optionalParam(realParam("dt", "s", "time step; default: automatic, min(rayleigh_fraction t_R, t_c / steps_per_contact)",
-                                    std::nullopt, 0.0, kInf, true)),
-            realParam("rayleigh_fraction", "-", "automatic dt as a fraction of the Rayleigh time t_R", 0.2, 0.0,
-                      TimeStepPolicy::kMaxRayleighFraction, true),
-            realParam("steps_per_contact", "-", "automatic dt resolves the Hertz contact duration t_c with this many steps",
-                      20.0, TimeStepPolicy::kMinStepsPerContact, 1e6),
-            realParam("impact_speed", "m/s", "expected relative impact speed, for t_c and the expected overlap", 1.0, 0.0,
-                      1e4, true),
-            boolParam("accept_large_dt", "allow a dt above the stability limit (0.5 t_R or t_c / 10)", false)};
+    return {
+        optionalParam(realParam("dt", "s",
+                                "time step; default: automatic, min(rayleigh_fraction t_R, t_c / steps_per_contact)",
+                                std::nullopt, 0.0, kInf, true)),
+        realParam("rayleigh_fraction", "-", "automatic dt as a fraction of the Rayleigh time t_R", 0.2, 0.0,
+                  TimeStepPolicy::kMaxRayleighFraction, true),
+        realParam("steps_per_contact", "-", "automatic dt resolves the Hertz contact duration t_c with this many steps",
+                  20.0, TimeStepPolicy::kMinStepsPerContact, 1e6),
+        realParam("impact_speed", "m/s", "expected relative impact speed, for t_c and the expected overlap", 1.0, 0.0,
+                  1e4, true),
+        boolParam("accept_large_dt", "allow a dt above the stability limit (0.5 t_R or t_c / 10)", false)};
 }
 
 std::vector<ParamSpec> neighborParams()
@@ -53,8 +56,8 @@ std::vector<ParamSpec> neighborParams()
                                     "skin_fraction times the largest diameter",
                                     std::nullopt, 0.0, kInf, true)),
             realParam("skin_fraction", "-", "default skin as a fraction of the largest diameter", 0.1, 0.0, 10.0, true),
-            intParam("reorder_interval", "reorder the particles along a Morton curve every this many list builds (0: never)",
-                     20, 0, 1e9)};
+            intParam("reorder_interval",
+                     "reorder the particles along a Morton curve every this many list builds (0: never)", 20, 0, 1e9)};
 }
 
 std::vector<ParamSpec> materialParams()
@@ -69,10 +72,10 @@ std::vector<ParamSpec> interactionParams()
 {
     ParamSpec m = stringParam("materials", "the two materials (may be the same)", std::nullopt);
     m.type = ParamType::StringList;
-    return {m,
-            realParam("restitution", "-", "normal coefficient of restitution e", std::nullopt, 0.0, 1.0),
+    return {m, realParam("restitution", "-", "normal coefficient of restitution e", std::nullopt, 0.0, 1.0),
             realParam("friction", "-", "Coulomb sliding friction coefficient mu", std::nullopt, 0.0, 100.0),
-            realParam("rolling_friction", "-", "rolling friction coefficient mu_r (used by the rolling laws)", 0.0, 0.0, 10.0)};
+            realParam("rolling_friction", "-", "rolling friction coefficient mu_r (used by the rolling laws)", 0.0, 0.0,
+                      10.0)};
 }
 
 std::vector<ParamSpec> stageParams()
@@ -108,9 +111,12 @@ std::string range(const ParamSpec& p)
 {
     std::ostringstream s;
     const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
-    if (lo && hi) s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
-    else if (lo) s << (p.minExclusive ? "> " : ">= ") << p.min;
-    else if (hi) s << "<= " << p.max;
+    if (lo && hi)
+        s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
+    else if (lo)
+        s << (p.minExclusive ? "> " : ">= ") << p.min;
+    else if (hi)
+        s << "<= " << p.max;
     return s.str();
 }
 
@@ -157,7 +163,8 @@ ParamValue convert(const toml::node& n, const Where& w, const ParamSpec& p)
             for (const auto& c : p.choices) all += (all.empty() ? "" : ", ") + c;
             const std::string near = closestMatch(*v, p.choices);
             fail(w, n.source(), p.key,
-                 "unknown value '" + *v + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; allowed: " + all);
+                 "unknown value '" + *v + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+                     "; allowed: " + all);
         }
         return *v;
     }
@@ -205,7 +212,8 @@ Params checkTable(const toml::table& t, const std::vector<ParamSpec>& specs, con
         const std::string near = closestMatch(key, known);
         std::string all;
         for (const auto& c : known) all += (all.empty() ? "" : ", ") + c;
-        fail(w, k.source(), key, "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known keys: " + all);
+        fail(w, k.source(), key,
+             "unknown key" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known keys: " + all);
     }
     Params out;
     for (const auto& s : specs) {
@@ -215,7 +223,8 @@ Params checkTable(const toml::table& t, const std::vector<ParamSpec>& specs, con
             out.set(s.key, *s.fallback, false);
         } else if (s.required()) {
             fail(w, t.source(), s.key,
-                 "missing required key (" + typeName(s.type) + (s.unit.empty() || s.unit == "-" ? "" : ", " + s.unit) + ")");
+                 "missing required key (" + typeName(s.type) + (s.unit.empty() || s.unit == "-" ? "" : ", " + s.unit) +
+                     ")");
         }
     }
     return out;
@@ -252,8 +261,9 @@ std::vector<const toml::table*> tableArray(const toml::table& root, const std::s
 
 /// Builds an object of a registered type named by the table's `type` key.
 template <class Product>
-std::unique_ptr<Product> build(const toml::table& t, const FactoryTable<Product>& table, const std::string& fallbackType,
-                               const Where& w, const BuildContext& ctx, const std::string& typeKey = "type")
+std::unique_ptr<Product> build(const toml::table& t, const FactoryTable<Product>& table,
+                               const std::string& fallbackType, const Where& w, const BuildContext& ctx,
+                               const std::string& typeKey = "type")
 {
     std::string type = fallbackType;
     toml::source_region at = t.source();
@@ -263,17 +273,21 @@ std::unique_ptr<Product> build(const toml::table& t, const FactoryTable<Product>
         type = *v;
         at = n->source();
     }
-    if (type.empty()) fail(w, t.source(), typeKey, "missing required key; one of: " + [&] {
-        std::string all;
-        for (const auto& nm : table.names()) all += (all.empty() ? "" : ", ") + nm;
-        return all;
-    }());
+    if (type.empty())
+        fail(
+            w, t.source(), typeKey, "missing required key; one of: " + [&] {
+                std::string all;
+                for (const auto& nm : table.names()) all += (all.empty() ? "" : ", ") + nm;
+                return all;
+            }());
     const Factory<Product>* f = table.find(type);
     if (!f) {
         std::string all;
         for (const auto& nm : table.names()) all += (all.empty() ? "" : ", ") + nm;
         const std::string near = closestMatch(type, table.names());
-        fail(w, at, typeKey, "unknown type '" + type + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; registered: " + all);
+        fail(w, at, typeKey,
+             "unknown type '" + type + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+                 "; registered: " + all);
     }
     Where typed = w;
     typed.table = w.table + " (" + type + ")";
@@ -345,12 +359,13 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
         root = toml::parse(scene.text, std::string_view{file});
     } catch (const toml::parse_error& e) {
         std::ostringstream s;
-        s << file << ':' << e.source().begin.line << ':' << e.source().begin.column << ": syntax error: " << e.description();
+        s << file << ':' << e.source().begin.line << ':' << e.source().begin.column
+          << ": syntax error: " << e.description();
         throw SceneError(s.str());
     }
 
-    const std::vector<std::string> topLevel = {"scene",  "time",   "neighbors",  "contact", "material", "interaction",
-                                               "gravity", "wall",  "insert",     "output",  "checkpoint", "stage"};
+    const std::vector<std::string> topLevel = {"scene",   "time", "neighbors", "contact", "material",   "interaction",
+                                               "gravity", "wall", "insert",    "output",  "checkpoint", "stage"};
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (std::find(topLevel.begin(), topLevel.end(), key) != topLevel.end()) continue;
@@ -358,14 +373,16 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
         const std::string near = closestMatch(key, topLevel);
         std::string all;
         for (const auto& c : topLevel) all += (all.empty() ? "" : ", ") + c;
-        fail(w, k.source(), key, "unknown table" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known: " + all);
+        fail(w, k.source(), key,
+             "unknown table" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known: " + all);
     }
 
     auto& world = *(scene.world = std::make_unique<World>());
     const toml::table empty;
     auto table = [&](const std::string& key) {
         const toml::table* t = subTable(root, key, file);
-        return std::pair<const toml::table&, Where>(t ? *t : empty, Where{file, "[" + key + "]", t ? t->source() : root.source()});
+        return std::pair<const toml::table&, Where>(t ? *t : empty,
+                                                    Where{file, "[" + key + "]", t ? t->source() : root.source()});
     };
 
     // [scene]
@@ -392,12 +409,14 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
 
     // [[material]]
     const auto materials = tableArray(root, "material", file);
-    if (materials.empty()) fail(Where{file, "[[material]]", root.source()}, root.source(), "", "a scene needs at least one [[material]]");
+    if (materials.empty())
+        fail(Where{file, "[[material]]", root.source()}, root.source(), "", "a scene needs at least one [[material]]");
     for (std::size_t k = 0; k < materials.size(); ++k) {
         Where w{file, "[[material]] #" + std::to_string(k + 1), materials[k]->source()};
         const Params p = checkTable(*materials[k], materialParams(), w);
         if (world.materials.find(p.string("name")))
-            fail(w, materials[k]->get("name")->source(), "name", "material '" + p.string("name") + "' is defined twice");
+            fail(w, materials[k]->get("name")->source(), "name",
+                 "material '" + p.string("name") + "' is defined twice");
         world.materials.add({p.string("name"), p.real("youngs_modulus"), p.real("poisson_ratio"), p.real("density")});
     }
 
@@ -414,12 +433,15 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
         std::uint16_t ab[2];
         for (int m = 0; m < 2; ++m) {
             auto idx = world.materials.find(names[std::size_t(m)]);
-            if (!idx) fail(w, at->source(), "materials", "unknown material '" + names[std::size_t(m)] + "'; defined: " + world.materials.names());
+            if (!idx)
+                fail(w, at->source(), "materials",
+                     "unknown material '" + names[std::size_t(m)] + "'; defined: " + world.materials.names());
             ab[m] = *idx;
         }
         if (defined[ab[0] * nm + ab[1]]) fail(w, at->source(), "materials", "this pair already has an interaction");
         defined[ab[0] * nm + ab[1]] = defined[ab[1] * nm + ab[0]] = true;
-        world.materials.setInteraction(ab[0], ab[1], {p.real("restitution"), p.real("friction"), p.real("rolling_friction")});
+        world.materials.setInteraction(ab[0], ab[1],
+                                       {p.real("restitution"), p.real("friction"), p.real("rolling_friction")});
     }
     scene.interactionDefined = defined;
 
@@ -428,7 +450,8 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
     scene.hasOutput = outTable != nullptr;
     scene.outputPath = scene.name + ".h5";
     if (outTable)
-        if (auto f = outTable->get("file"); f && f->value_exact<std::string>() && !f->value_exact<std::string>()->empty())
+        if (auto f = outTable->get("file");
+            f && f->value_exact<std::string>() && !f->value_exact<std::string>()->empty())
             scene.outputPath = *f->value_exact<std::string>();
     if (options.outputPath) scene.outputPath = *options.outputPath;
 
@@ -458,13 +481,17 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
         ctx.seed = seed + 1000003ULL * k; // each insertion its own stream
         addPlugin(PluginKind::Insertion, *inserts[k], "[[insert]] #" + std::to_string(k + 1), "");
     }
-    if (const toml::table* g = subTable(root, "gravity", file)) addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
+    if (const toml::table* g = subTable(root, "gravity", file))
+        addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
     if (outTable) addPlugin(PluginKind::Output, *outTable, "[output]", "hdf5");
-    if (const toml::table* c = subTable(root, "checkpoint", file)) addPlugin(PluginKind::Checkpoint, *c, "[checkpoint]", "hdf5");
+    if (const toml::table* c = subTable(root, "checkpoint", file))
+        addPlugin(PluginKind::Checkpoint, *c, "[checkpoint]", "hdf5");
 
     // [[stage]]
     const auto stages = tableArray(root, "stage", file);
-    if (stages.empty()) fail(Where{file, "[[stage]]", root.source()}, root.source(), "", "a scene needs at least one [[stage]] (with a duration)");
+    if (stages.empty())
+        fail(Where{file, "[[stage]]", root.source()}, root.source(), "",
+             "a scene needs at least one [[stage]] (with a duration)");
     for (std::size_t k = 0; k < stages.size(); ++k) {
         Where w{file, "[[stage]] #" + std::to_string(k + 1), stages[k]->source()};
         const Params p = checkTable(*stages[k], stageParams(), w);

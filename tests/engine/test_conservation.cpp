@@ -21,8 +21,13 @@ void collidingCloud(World& w, std::size_t n, std::uint32_t seed)
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (std::size_t k = 0; k < n; ++k) {
         Vec3 x{0.02 * u(rng), 0.02 * u(rng), 0.02 * u(rng)};
-        w.particles.add({x, x * -100.0 + Vec3{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)},
-                         {50 * u(rng), 50 * u(rng), 50 * u(rng)}, 1e-3 * (1.5 + u(rng)), 2500, 0, kFlagNone});
+        w.particles.add({x,
+                         x * -100.0 + Vec3{0.1 * u(rng), 0.1 * u(rng), 0.1 * u(rng)},
+                         {50 * u(rng), 50 * u(rng), 50 * u(rng)},
+                         1e-3 * (1.5 + u(rng)),
+                         2500,
+                         0,
+                         kFlagNone});
     }
 }
 
@@ -82,7 +87,12 @@ TEST(Conservation, ElasticFrictionlessGasKeepsItsEnergy)
         for (int j = 0; j < 5; ++j)
             for (int k = 0; k < 5; ++k)
                 w.particles.add({{(i + 0.5) * L / 5, (j + 0.5) * L / 5, (k + 0.5) * L / 5},
-                                 {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}, {}, r, 2500, 0, kFlagNone});
+                                 {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
+                                 {},
+                                 r,
+                                 2500,
+                                 0,
+                                 kFlagNone});
     // Hertz contact time at 1 m/s is about 47 us for these spheres: 100 steps per contact.
     w.settings.dt = 4.7e-7;
     w.settings.skin = 2e-4;

@@ -23,7 +23,20 @@ struct Body {
     double E, nu, rho;
 };
 
-/// Sphere 0 (radius R, speed v along -x) hits sphere 1 (same, speed +v... i.e. head on) or,
+struct Analytic {
+    double overlap, force, duration;
+};
+
+Analytic hertz(Body b, double R, double v, bool wall, Body wallBody)
+{
+    const double m = b.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    const double mEff = wall ? m : m / 2, rEff = wall ? R : R / 2, vRel = wall ? v : 2 * v;
+    const double eStar = 1.0 / ((1 - b.nu * b.nu) / b.E + (1 - wallBody.nu * wallBody.nu) / (wall ? wallBody.E : b.E));
+    const double d = std::pow(15.0 * mEff * vRel * vRel / (16.0 * eStar * std::sqrt(rEff)), 0.4);
+    return {d, 4.0 / 3.0 * eStar * std::sqrt(rEff) * std::pow(d, 1.5), 2.9433 * d / vRel};
+}
+
+/// Sphere 0 (radius R, speed v along -x) hits sphere 1 (the same, speed +v) head on, or,
 /// with `wall`, a plane at x = 0 of material `wallBody`.
 Impact simulate(Body b, double R, double v, double e, bool wall, NormalDamping damping, Body wallBody,
                 double stepsPerContact)
@@ -42,11 +55,7 @@ Impact simulate(Body b, double R, double v, double e, bool wall, NormalDamping d
         w.particles.add({{R + gap, 0, 0}, {-v, 0, 0}, {}, R, b.rho, 0, kFlagNone});
         w.particles.add({{-R - gap, 0, 0}, {v, 0, 0}, {}, R, b.rho, 0, kFlagNone});
     }
-    // Analytic contact time, for the step size only.
-    const double m = b.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
-    const double mEff = wall ? m : m / 2, rEff = wall ? R : R / 2, vRel = wall ? v : 2 * v;
-    const double eStar = 1.0 / ((1 - b.nu * b.nu) / b.E + (1 - wallBody.nu * wallBody.nu) / (wall ? wallBody.E : b.E));
-    const double tc = 2.868 * std::pow(mEff * mEff / (rEff * eStar * eStar * vRel), 0.2);
+    const double tc = hertz(b, R, v, wall, wallBody).duration; // for the step size only
     w.settings.dt = tc / stepsPerContact;
     w.settings.skin = 0.05 * R;
     w.initialize();
@@ -55,8 +64,10 @@ Impact simulate(Body b, double R, double v, double e, bool wall, NormalDamping d
     bool touched = false;
     for (int k = 0; k < 100 * int(stepsPerContact); ++k) {
         EXPECT_TRUE(w.advance());
-        const double overlap = wall ? w.wallContacts()[0].overlap[0] : (w.pairs().overlap.empty() ? 0.0 : w.pairs().overlap[0]);
-        const double fn = wall ? w.wallContacts()[0].normalForce[0] : (w.pairs().normalForce.empty() ? 0.0 : w.pairs().normalForce[0]);
+        const double overlap =
+            wall ? w.wallContacts()[0].overlap[0] : (w.pairs().overlap.empty() ? 0.0 : w.pairs().overlap[0]);
+        const double fn = wall ? w.wallContacts()[0].normalForce[0]
+                               : (w.pairs().normalForce.empty() ? 0.0 : w.pairs().normalForce[0]);
         if (overlap > 0.0) {
             touched = true;
             out.duration += w.settings.dt;
@@ -69,21 +80,8 @@ Impact simulate(Body b, double R, double v, double e, bool wall, NormalDamping d
     const auto& P = w.particles;
     const std::uint32_t i0 = P.indexById()[0];
     const double after = wall ? P.velocity[i0].x : P.velocity[i0].x - P.velocity[P.indexById()[1]].x;
-    out.restitution = after / vRel;
+    out.restitution = after / (wall ? v : 2 * v);
     return out;
-}
-
-struct Analytic {
-    double overlap, force, duration;
-};
-
-Analytic hertz(Body b, double R, double v, bool wall, Body wallBody)
-{
-    const double m = b.rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
-    const double mEff = wall ? m : m / 2, rEff = wall ? R : R / 2, vRel = wall ? v : 2 * v;
-    const double eStar = 1.0 / ((1 - b.nu * b.nu) / b.E + (1 - wallBody.nu * wallBody.nu) / (wall ? wallBody.E : b.E));
-    const double d = std::pow(15.0 * mEff * vRel * vRel / (16.0 * eStar * std::sqrt(rEff)), 0.4);
-    return {d, 4.0 / 3.0 * eStar * std::sqrt(rEff) * std::pow(d, 1.5), 2.9433 * d / vRel};
 }
 
 const Body kGlass{48e9, 0.20, 2800}, kLimestone{20e9, 0.25, 2500};
@@ -94,25 +92,31 @@ const Body kAluminaOxide{380e9, 0.23, 4000};
 // per contact the time discretisation contributes < 0.1 %).
 constexpr double kTol = 5e-3;
 
+struct Published {
+    Body b;
+    double force, overlap, duration;
+};
+
+void expectHertz(const Impact& got, const Analytic& a, const Published& c)
+{
+    EXPECT_NEAR(got.maxOverlap / a.overlap, 1.0, kTol);
+    EXPECT_NEAR(got.maxForce / a.force, 1.0, kTol);
+    EXPECT_NEAR(got.duration / a.duration, 1.0, kTol);
+    EXPECT_NEAR(got.maxForce / c.force, 1.0, kTol);
+    EXPECT_NEAR(got.maxOverlap / c.overlap, 1.0, kTol);
+    EXPECT_NEAR(got.duration / c.duration, 1.0, kTol);
+}
+
 } // namespace
 
 TEST(HertzImpact, ChungOoiTest1TwoSpheresMatchAnalyticAndPublished)
 {
     // Published (calc) values of verification.md 1.3: glass 10.70 kN, 274.1 um, 40.3 us;
     // limestone 7.11 kN, 368.3 um, 54.2 us.
-    const struct {
-        Body b;
-        double force, overlap, duration;
-    } cases[] = {{kGlass, 10.70e3, 274.1e-6, 40.3e-6}, {kLimestone, 7.11e3, 368.3e-6, 54.2e-6}};
+    const Published cases[] = {{kGlass, 10.70e3, 274.1e-6, 40.3e-6}, {kLimestone, 7.11e3, 368.3e-6, 54.2e-6}};
     for (const auto& c : cases) {
         const Impact got = simulate(c.b, 0.010, 10.0, 1.0, false, NormalDamping::Viscoelastic, c.b, 1000);
-        const Analytic a = hertz(c.b, 0.010, 10.0, false, c.b);
-        EXPECT_NEAR(got.maxOverlap / a.overlap, 1.0, kTol);
-        EXPECT_NEAR(got.maxForce / a.force, 1.0, kTol);
-        EXPECT_NEAR(got.duration / a.duration, 1.0, kTol);
-        EXPECT_NEAR(got.maxForce / c.force, 1.0, kTol);
-        EXPECT_NEAR(got.maxOverlap / c.overlap, 1.0, kTol);
-        EXPECT_NEAR(got.duration / c.duration, 1.0, kTol);
+        expectHertz(got, hertz(c.b, 0.010, 10.0, false, c.b), c);
         EXPECT_NEAR(got.restitution, 1.0, 1e-6); // elastic: no energy lost
     }
 }
@@ -121,20 +125,11 @@ TEST(HertzImpact, ChungOoiTest2SphereOnRigidWall)
 {
     // Wall 1000x stiffer (Yade's rigid wall). Published (calc): Al 11.37 kN, 49.7 um, 0.732 ms;
     // Mg 7.23 kN, 52.1 um, 0.767 ms.
-    const struct {
-        Body b;
-        double force, overlap, duration;
-    } cases[] = {{kAluminium, 11.37e3, 49.7e-6, 0.732e-3}, {kMagnesium, 7.23e3, 52.1e-6, 0.767e-3}};
+    const Published cases[] = {{kAluminium, 11.37e3, 49.7e-6, 0.732e-3}, {kMagnesium, 7.23e3, 52.1e-6, 0.767e-3}};
     for (const auto& c : cases) {
         const Body wall{1000 * c.b.E, c.b.nu, c.b.rho};
         const Impact got = simulate(c.b, 0.10, 0.2, 1.0, true, NormalDamping::Viscoelastic, wall, 1000);
-        const Analytic a = hertz(c.b, 0.10, 0.2, true, wall);
-        EXPECT_NEAR(got.maxOverlap / a.overlap, 1.0, kTol);
-        EXPECT_NEAR(got.maxForce / a.force, 1.0, kTol);
-        EXPECT_NEAR(got.duration / a.duration, 1.0, kTol);
-        EXPECT_NEAR(got.maxForce / c.force, 1.0, kTol);
-        EXPECT_NEAR(got.maxOverlap / c.overlap, 1.0, kTol);
-        EXPECT_NEAR(got.duration / c.duration, 1.0, kTol);
+        expectHertz(got, hertz(c.b, 0.10, 0.2, true, wall), c);
     }
 }
 
@@ -147,8 +142,8 @@ TEST(HertzImpact, RestitutionIsTheRequestedOneAtAnySpeed)
         for (double v : {0.01, 1.0, 10.0}) {
             for (auto d : {NormalDamping::Viscoelastic, NormalDamping::NonAttractive}) {
                 const Impact got = simulate(kAluminaOxide, 2.5e-3, v, e, true, d, kAluminaOxide, 2000);
-                EXPECT_NEAR(got.restitution, e, 1e-3) << "e = " << e << ", v = " << v
-                                                      << (d == NormalDamping::NonAttractive ? ", non-attractive" : "");
+                EXPECT_NEAR(got.restitution, e, 1e-3)
+                    << "e = " << e << ", v = " << v << (d == NormalDamping::NonAttractive ? ", non-attractive" : "");
             }
         }
     }
@@ -159,7 +154,8 @@ TEST(HertzImpact, ClippingTheViscoelasticForceWouldChangeRestitution)
     // The trap of verification.md 1.2: with the Tsuji damping, forbidding attraction gives
     // e = 0.25 for a requested 0.1. pellet's non-attractive law must not fall into it, and the
     // viscoelastic law must really let the force turn attractive (negative F_n at the end).
-    const Impact nonAttractive = simulate(kAluminaOxide, 2.5e-3, 1.0, 0.1, true, NormalDamping::NonAttractive, kAluminaOxide, 2000);
+    const Impact nonAttractive =
+        simulate(kAluminaOxide, 2.5e-3, 1.0, 0.1, true, NormalDamping::NonAttractive, kAluminaOxide, 2000);
     EXPECT_NEAR(nonAttractive.restitution, 0.1, 1e-3);
     EXPECT_GT(std::abs(nonAttractive.restitution - 0.2527), 0.1);
 }

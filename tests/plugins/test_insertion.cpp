@@ -23,8 +23,10 @@ std::unique_ptr<World> insert(const std::map<std::string, ParamValue>& values, s
     Params p;
     for (const auto& s : f->params) {
         auto it = values.find(s.key);
-        if (it != values.end()) p.set(s.key, it->second, true);
-        else if (s.fallback) p.set(s.key, *s.fallback, false);
+        if (it != values.end())
+            p.set(s.key, it->second, true);
+        else if (s.fallback)
+            p.set(s.key, *s.fallback, false);
     }
     BuildContext ctx{w.materials, ".", "out.h5", seed, ""};
     f->make(p, ctx)->setup(w, false);
@@ -32,11 +34,16 @@ std::unique_ptr<World> insert(const std::map<std::string, ParamValue>& values, s
 }
 
 const std::map<std::string, ParamValue> kPipe = {
-    {"count", std::int64_t(300)}, {"material", std::string("m")},  {"region", std::string("cylinder")},
-    {"radius", 0.0127},           {"z_min", 0.0},                   {"z_max", 0.30},
+    {"count", std::int64_t(300)},
+    {"material", std::string("m")},
+    {"region", std::string("cylinder")},
+    {"radius", 0.0127},
+    {"z_min", 0.0},
+    {"z_max", 0.30},
 };
 
-std::map<std::string, ParamValue> with(std::map<std::string, ParamValue> base, const std::map<std::string, ParamValue>& more)
+std::map<std::string, ParamValue> with(std::map<std::string, ParamValue> base,
+                                       const std::map<std::string, ParamValue>& more)
 {
     for (const auto& [k, v] : more) base[k] = v;
     return base;
@@ -47,8 +54,8 @@ std::map<std::string, ParamValue> with(std::map<std::string, ParamValue> base, c
 TEST(Insertion, TridisperseCountsAreExactAndNothingOverlaps)
 {
     const auto w = insert(with(kPipe, {{"distribution", std::string("discrete")},
-                                        {"diameters", std::vector<double>{5.86e-3, 5.88e-3, 5.90e-3}},
-                                        {"fractions", std::vector<double>{0.25, 0.5, 0.25}}}));
+                                       {"diameters", std::vector<double>{5.86e-3, 5.88e-3, 5.90e-3}},
+                                       {"fractions", std::vector<double>{0.25, 0.5, 0.25}}}));
     std::map<double, int> count;
     for (double r : w->particles.radius) ++count[2 * r];
     EXPECT_EQ(count[5.86e-3], 75);
@@ -73,7 +80,8 @@ TEST(Insertion, TheSeedDecidesEverything)
 
 TEST(Insertion, BidisperseAndTruncatedDistributions)
 {
-    const auto b = insert(with(kPipe, {{"distribution", std::string("bidisperse")}, {"diameter", 5e-3}, {"spread", 0.2}}));
+    const auto b =
+        insert(with(kPipe, {{"distribution", std::string("bidisperse")}, {"diameter", 5e-3}, {"spread", 0.2}}));
     std::map<double, int> count;
     for (double r : b->particles.radius) ++count[2 * r];
     ASSERT_EQ(count.size(), 2u);
@@ -82,8 +90,11 @@ TEST(Insertion, BidisperseAndTruncatedDistributions)
     EXPECT_NEAR(count.rbegin()->first, 6e-3, 1e-15);
 
     for (std::string dist : {"normal", "lognormal"}) {
-        const auto w = insert(with(kPipe, {{"distribution", dist}, {"diameter", 5e-3}, {"sigma", 0.5e-3},
-                                            {"min_diameter", 4e-3}, {"max_diameter", 6e-3}}));
+        const auto w = insert(with(kPipe, {{"distribution", dist},
+                                           {"diameter", 5e-3},
+                                           {"sigma", 0.5e-3},
+                                           {"min_diameter", 4e-3},
+                                           {"max_diameter", 6e-3}}));
         double mean = 0.0;
         for (double r : w->particles.radius) {
             EXPECT_GE(2 * r, 4e-3);

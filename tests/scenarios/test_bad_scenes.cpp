@@ -60,7 +60,8 @@ TEST(BadScenes, EachGivesItsOwnClearErrorAndWritesNothing)
         } catch (const SetupError& e) {
             message = e.what();
         }
-        EXPECT_NE(message.find(expect), std::string::npos) << path.filename() << "\n  expected: " << expect << "\n  got: " << message;
+        EXPECT_NE(message.find(expect), std::string::npos)
+            << path.filename() << "\n  expected: " << expect << "\n  got: " << message;
         messages.insert(message);
         EXPECT_TRUE(std::filesystem::is_empty(dir.path)) << path.filename() << " left a file behind";
     }

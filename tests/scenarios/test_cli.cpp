@@ -87,7 +87,8 @@ TEST(Cli, RestartFromTheCheckpointPluginContinuesBitwise)
     // The checkpoint file holds the state at the last multiple of its interval before the end.
     const auto ck = dir.path / "full.checkpoint.h5";
     ASSERT_TRUE(std::filesystem::exists(ck));
-    const Result resumed = shell("run " + scene.string() + " --restart " + ck.string() + " --out " + (dir.path / "resumed.h5").string());
+    const Result resumed =
+        shell("run " + scene.string() + " --restart " + ck.string() + " --out " + (dir.path / "resumed.h5").string());
     ASSERT_EQ(resumed.code, 0) << resumed.out;
     ASSERT_FALSE(hashLine(full.out).empty());
     EXPECT_EQ(hashLine(resumed.out), hashLine(full.out));

@@ -26,7 +26,7 @@ TEST(PipeSettle, BottomPlusWallSupportEqualsWeight)
         if (dynamic_cast<const CylinderWall*>(w.walls[k].get())) wallShare = -w.wallLoads()[k].total().z / weight;
     }
     EXPECT_NEAR(support / weight, 1.0, 5e-3); // 0.5 %: the tolerance
-    EXPECT_GT(wallShare, 0.01); // the wall carries part of it (Janssen), not nothing
+    EXPECT_GT(wallShare, 0.01);               // the wall carries part of it (Janssen), not nothing
     EXPECT_LT(w.kineticEnergy(), 1e-9);
     // Contacts: LIGGGHTS reports 736 unique pairs for this scene from its own initial state
     // (../shared/bench/pipe/SCENE.md, E = 5e6 Pa); a random packing of the same spheres lands

@@ -28,15 +28,15 @@ struct ContactModel {
     NormalLaw normal = NormalLaw::Hertz;
     NormalDamping damping = NormalDamping::Viscoelastic;
     RollingLaw rolling = RollingLaw::None;
-    double linearStiffness = 0.0;        ///< k_n [N/m] of the linear law
+    double linearStiffness = 0.0;             ///< k_n [N/m] of the linear law
     double linearTangentialRatio = 2.0 / 7.0; ///< k_t / k_n of the linear law
-    double rollingDamping = 0.3;         ///< eta_r of the spring-dashpot rolling law [-]
+    double rollingDamping = 0.3;              ///< eta_r of the spring-dashpot rolling law [-]
 };
 
 /// Coefficients of one pair of materials, derived once from the table.
 struct PairCoefficients {
-    double eStar = 0.0;       ///< effective Young's modulus E* [Pa]
-    double gStar = 0.0;       ///< effective shear modulus G* [Pa]
+    double eStar = 0.0;                   ///< effective Young's modulus E* [Pa]
+    double gStar = 0.0;                   ///< effective shear modulus G* [Pa]
     double dampingFactor = 0.0;           ///< c_n / sqrt(k m*): see CoefficientTable
     double tangentialDampingFactor = 0.0; ///< c_t / sqrt(k_t m*)
     double friction = 0.0;
@@ -62,12 +62,12 @@ private:
 
 /// One contact as a law sees it.
 struct ContactGeometry {
-    double overlap;    ///< delta > 0 [m]
-    Vec3 normal;       ///< unit normal, from j (or the wall) towards i
-    Vec3 vRel;         ///< velocity of i's contact point relative to j's [m/s]
-    Vec3 omegaRel;     ///< omega_i - omega_j [rad/s]
-    double rEff;       ///< R* [m]
-    double mEff;       ///< m* [kg]
+    double overlap;     ///< delta > 0 [m]
+    Vec3 normal;        ///< unit normal, from j (or the wall) towards i
+    Vec3 vRel;          ///< velocity of i's contact point relative to j's [m/s]
+    Vec3 omegaRel;      ///< omega_i - omega_j [rad/s]
+    double rEff;        ///< R* [m]
+    double mEff;        ///< m* [kg]
     double rollInertia; ///< inertia about the contact point, in series [kg m^2]
 };
 

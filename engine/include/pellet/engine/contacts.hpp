@@ -32,11 +32,11 @@ struct SavedContact {
 
 struct PairList {
     // Topology (rebuilt when the skin is exceeded).
-    std::vector<std::uint32_t> offset;     ///< N + 1
-    std::vector<std::uint32_t> partner;    ///< j of each pair
-    std::vector<std::uint32_t> revOffset;  ///< N + 1: pairs in which a particle is the second member
-    std::vector<std::uint32_t> revPair;    ///< pair indices, ordered
-    std::vector<Vec3> referencePosition;   ///< positions at the last build
+    std::vector<std::uint32_t> offset;    ///< N + 1
+    std::vector<std::uint32_t> partner;   ///< j of each pair
+    std::vector<std::uint32_t> revOffset; ///< N + 1: pairs in which a particle is the second member
+    std::vector<std::uint32_t> revPair;   ///< pair indices, ordered
+    std::vector<Vec3> referencePosition;  ///< positions at the last build
     // State carried by each pair.
     std::vector<ContactHistory> history;
     // Results of the last force evaluation.
@@ -63,8 +63,8 @@ struct WallContactColumn {
 
 /// The load one wall receives from the particles (the reaction to the forces it applies).
 struct WallLoad {
-    Vec3 normal;      ///< sum of the normal parts [N]
-    Vec3 tangential;  ///< sum of the tangential parts [N]
+    Vec3 normal;                  ///< sum of the normal parts [N]
+    Vec3 tangential;              ///< sum of the tangential parts [N]
     double normalMagnitude = 0.0; ///< sum of |F_n| [N] (for a cylinder, the total radial push)
     std::uint32_t contacts = 0;
     Vec3 total() const { return normal + tangential; }

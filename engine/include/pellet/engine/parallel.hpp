@@ -16,8 +16,7 @@ namespace pellet {
 
 inline constexpr std::size_t kParallelGrain = 256;
 
-template <class F>
-void forEachIndex(std::size_t n, F&& f)
+template <class F> void forEachIndex(std::size_t n, F&& f)
 {
     tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kParallelGrain),
                       [&](const tbb::blocked_range<std::size_t>& r) {
@@ -25,8 +24,7 @@ void forEachIndex(std::size_t n, F&& f)
                       });
 }
 
-template <class T, class F>
-T deterministicSum(std::size_t n, F&& term)
+template <class T, class F> T deterministicSum(std::size_t n, F&& term)
 {
     return tbb::parallel_deterministic_reduce(
         tbb::blocked_range<std::size_t>(0, n, kParallelGrain), T{},

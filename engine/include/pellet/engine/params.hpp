@@ -20,20 +20,21 @@ namespace pellet {
 
 enum class ParamType { Bool, Int, Real, String, Vector, RealList, StringList };
 
-using ParamValue = std::variant<bool, std::int64_t, double, std::string, Vec3, std::vector<double>, std::vector<std::string>>;
+using ParamValue =
+    std::variant<bool, std::int64_t, double, std::string, Vec3, std::vector<double>, std::vector<std::string>>;
 
 /// The declaration of one parameter.
 struct ParamSpec {
     std::string key;
     ParamType type = ParamType::Real;
-    std::string unit;                  ///< SI unit, "-" for dimensionless, "" for non-numbers
+    std::string unit; ///< SI unit, "-" for dimensionless, "" for non-numbers
     std::string doc;
-    std::optional<ParamValue> fallback; ///< the default; none means the key is required
+    std::optional<ParamValue> fallback;                    ///< the default; none means the key is required
     double min = -std::numeric_limits<double>::infinity(); ///< for numbers and each list element
     double max = std::numeric_limits<double>::infinity();
     bool minExclusive = false;
-    std::vector<std::string> choices;  ///< allowed strings, if restricted
-    bool optional = false;             ///< may be absent although it has no default
+    std::vector<std::string> choices; ///< allowed strings, if restricted
+    bool optional = false;            ///< may be absent although it has no default
     bool required() const { return !fallback.has_value() && !optional; }
 };
 
@@ -61,8 +62,7 @@ public:
         mValues[key] = std::move(v);
         if (given) mGiven[key] = true;
     }
-    template <class T>
-    const T& get(const std::string& key) const
+    template <class T> const T& get(const std::string& key) const
     {
         auto it = mValues.find(key);
         if (it == mValues.end()) throw std::logic_error("parameter '" + key + "' was not declared");

@@ -25,24 +25,24 @@ struct ParticleInit {
     Vec3 position;
     Vec3 velocity;
     Vec3 omega;
-    double radius = 0.0;   ///< [m]
-    double density = 0.0;  ///< [kg/m^3]
+    double radius = 0.0;  ///< [m]
+    double density = 0.0; ///< [kg/m^3]
     std::uint16_t material = 0;
     std::uint8_t flags = kFlagNone;
 };
 
 struct ParticleStore {
     // Solver state.
-    std::vector<Vec3> position;  ///< [m]
-    std::vector<Vec3> velocity;  ///< [m/s]
-    std::vector<Vec3> omega;     ///< angular velocity [rad/s]
-    std::vector<Vec3> force;     ///< [N], total of the current step
-    std::vector<Vec3> torque;    ///< [N m]
+    std::vector<Vec3> position; ///< [m]
+    std::vector<Vec3> velocity; ///< [m/s]
+    std::vector<Vec3> omega;    ///< angular velocity [rad/s]
+    std::vector<Vec3> force;    ///< [N], total of the current step
+    std::vector<Vec3> torque;   ///< [N m]
     // Per-particle constants.
-    std::vector<double> radius;      ///< [m]
-    std::vector<double> mass;        ///< [kg]
-    std::vector<double> invMass;     ///< [1/kg], 0 for fixed particles
-    std::vector<double> invInertia;  ///< [1/(kg m^2)], 0 for fixed particles
+    std::vector<double> radius;     ///< [m]
+    std::vector<double> mass;       ///< [kg]
+    std::vector<double> invMass;    ///< [1/kg], 0 for fixed particles
+    std::vector<double> invInertia; ///< [1/(kg m^2)], 0 for fixed particles
     // Bookkeeping.
     std::vector<ParticleId> id;          ///< stable id, unique, survives reordering
     std::vector<std::uint16_t> material; ///< index into the material table
@@ -64,8 +64,7 @@ struct ParticleStore {
 };
 
 /// Applies a permutation to any per-particle column (new k <- old newToOld[k]).
-template <class T>
-void permuteColumn(std::vector<T>& column, std::span<const std::uint32_t> newToOld)
+template <class T> void permuteColumn(std::vector<T>& column, std::span<const std::uint32_t> newToOld)
 {
     std::vector<T> out(column.size());
     for (std::size_t k = 0; k < newToOld.size(); ++k) out[k] = column[newToOld[k]];

@@ -21,7 +21,7 @@ namespace pellet {
 /// What a factory may consult while building: the materials, where the scene lives.
 struct BuildContext {
     const MaterialTable& materials;
-    std::filesystem::path sceneDir; ///< relative paths in a scene are taken from here
+    std::filesystem::path sceneDir;   ///< relative paths in a scene are taken from here
     std::filesystem::path outputPath; ///< the run's main output file
     std::uint64_t seed = 0;
     std::string sceneText; ///< the scene as written, stamped into outputs
@@ -29,16 +29,14 @@ struct BuildContext {
     std::uint16_t material(const std::string& key, const std::string& name) const;
 };
 
-template <class Product>
-struct Factory {
+template <class Product> struct Factory {
     std::string name;
     std::string doc;
     std::vector<ParamSpec> params;
     std::function<std::unique_ptr<Product>(const Params&, const BuildContext&)> make;
 };
 
-template <class Product>
-class FactoryTable {
+template <class Product> class FactoryTable {
 public:
     void add(Factory<Product> f) { mFactories[f.name] = std::move(f); }
     const Factory<Product>* find(const std::string& name) const

@@ -24,11 +24,11 @@ struct Stage {
 
 struct Progress {
     std::string stage;
-    double time = 0.0;            ///< simulated [s]
-    double stageEnd = 0.0;        ///< simulated time at which the stage ends at the latest [s]
+    double time = 0.0;     ///< simulated [s]
+    double stageEnd = 0.0; ///< simulated time at which the stage ends at the latest [s]
     std::uint64_t step = 0;
     double stepsPerSecond = 0.0;
-    double etaSeconds = 0.0;      ///< wall seconds to the end of all stages at the latest
+    double etaSeconds = 0.0; ///< wall seconds to the end of all stages at the latest
     double kineticEnergy = 0.0;
 };
 

@@ -12,16 +12,16 @@
 namespace pellet {
 
 struct TimeScales {
-    double rayleighTime = 0.0;   ///< t_R of the smallest particle [s]
-    double contactTime = 0.0;    ///< shortest Hertz contact duration at the impact speed [s]
+    double rayleighTime = 0.0;    ///< t_R of the smallest particle [s]
+    double contactTime = 0.0;     ///< shortest Hertz contact duration at the impact speed [s]
     double maxOverlapRatio = 0.0; ///< largest delta_max / d at the impact speed [-]
-    std::string criticalPair;    ///< which material pair gives contactTime
+    std::string criticalPair;     ///< which material pair gives contactTime
 };
 
 struct TimeStepPolicy {
-    double rayleighFraction = 0.2;  ///< dt <= this * t_R
-    double stepsPerContact = 20.0;  ///< dt <= t_c / this
-    double impactSpeed = 1.0;       ///< expected relative normal speed [m/s]
+    double rayleighFraction = 0.2; ///< dt <= this * t_R
+    double stepsPerContact = 20.0; ///< dt <= t_c / this
+    double impactSpeed = 1.0;      ///< expected relative normal speed [m/s]
     // Above these the scene must say it accepts the risk.
     static constexpr double kMaxRayleighFraction = 0.5;
     static constexpr double kMinStepsPerContact = 10.0;

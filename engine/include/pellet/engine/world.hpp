@@ -20,9 +20,9 @@
 namespace pellet {
 
 struct EngineSettings {
-    double dt = 0.0;              ///< time step [s]
-    double skin = 0.0;            ///< Verlet skin [m]
-    int reorderInterval = 20;     ///< reorder along a Morton curve every this many list builds (0: never)
+    double dt = 0.0;          ///< time step [s]
+    double skin = 0.0;        ///< Verlet skin [m]
+    int reorderInterval = 20; ///< reorder along a Morton curve every this many list builds (0: never)
 };
 
 /// Wall-clock seconds spent in each phase of the step.
