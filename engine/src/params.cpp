@@ -1,5 +1,8 @@
 #include "pellet/engine/params.hpp"
 
+#include <cmath>
+#include <sstream>
+
 namespace pellet {
 
 namespace {
@@ -87,6 +90,20 @@ std::string typeName(ParamType t)
         return "array of strings";
     }
     return "?";
+}
+
+std::string allowedRange(const ParamSpec& p)
+{
+    std::ostringstream s;
+    s.precision(6);
+    const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
+    if (lo && hi)
+        s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
+    else if (lo)
+        s << (p.minExclusive ? "> " : ">= ") << p.min;
+    else if (hi)
+        s << "<= " << p.max;
+    return s.str();
 }
 
 } // namespace pellet

@@ -109,14 +109,7 @@ void printInfo(bool markdown)
             for (std::size_t k = 0; k < p.choices.size(); ++k) s << (k ? ", " : "") << "`" << p.choices[k] << "`";
             return s.str();
         }
-        const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
-        if (lo && hi)
-            s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
-        else if (lo)
-            s << (p.minExclusive ? "> " : ">= ") << p.min;
-        else if (hi)
-            s << "<= " << p.max;
-        return s.str();
+        return allowedRange(p);
     };
     auto value = [](const ParamValue& v) {
         std::ostringstream s;

@@ -107,19 +107,6 @@ struct Where {
     throw SceneError(s.str());
 }
 
-std::string range(const ParamSpec& p)
-{
-    std::ostringstream s;
-    const bool lo = std::isfinite(p.min), hi = std::isfinite(p.max);
-    if (lo && hi)
-        s << (p.minExclusive ? "(" : "[") << p.min << ", " << p.max << "]";
-    else if (lo)
-        s << (p.minExclusive ? "> " : ">= ") << p.min;
-    else if (hi)
-        s << "<= " << p.max;
-    return s.str();
-}
-
 double number(const toml::node& n, const Where& w, const ParamSpec& p)
 {
     if (auto v = n.value_exact<double>()) return *v;
@@ -132,7 +119,7 @@ void checkRange(double v, const toml::node& n, const Where& w, const ParamSpec& 
     const bool below = p.minExclusive ? !(v > p.min) : !(v >= p.min);
     if (std::isnan(v) || below || v > p.max) {
         std::ostringstream s;
-        s << "value " << v << " is out of range; allowed: " << range(p);
+        s << "value " << v << " is out of range; allowed: " << allowedRange(p);
         if (!p.unit.empty() && p.unit != "-") s << " " << p.unit;
         fail(w, n.source(), p.key, s.str());
     }

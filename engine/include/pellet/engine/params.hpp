@@ -52,6 +52,8 @@ ParamSpec realListParam(std::string key, std::string unit, std::string doc, std:
                         double max = std::numeric_limits<double>::infinity(), bool minExclusive = false);
 
 std::string typeName(ParamType t);
+/// The allowed range of a number as text: "[0, 1]", "> 0", "<= 10", or "" when unbounded.
+std::string allowedRange(const ParamSpec& p);
 
 /// A plugin's checked parameters. Values given in the scene are marked as such, so a plugin
 /// can tell an explicit value from a default.
