@@ -7,6 +7,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -327,7 +328,7 @@ namespace {
 
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model,
-                double dt)
+                double dt, std::atomic<bool>& passedThrough)
 {
     forEachIndex(P.size(), [&](std::size_t i) {
         const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.omega[i];
@@ -350,6 +351,8 @@ void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coe
             const double dist = std::sqrt(dist2);
             const Vec3 n = d * (1.0 / dist);
             const double delta = rsum - dist;
+            // A sphere swallowed by another (or a wall) is a blown-up step, not a contact.
+            if (delta > 2.0 * std::min(ri, rj)) passedThrough.store(true, std::memory_order_relaxed);
             // Branch lengths to the centre of the contact area: they add up to the distance,
             // which keeps the angular momentum exact.
             const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
@@ -378,7 +381,7 @@ void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coe
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique_ptr<Wall>>& walls,
                                  std::vector<WallContactColumn>& cols, const CoefficientTable& coeff,
-                                 const ContactModel& model, double dt)
+                                 const ContactModel& model, double dt, std::atomic<bool>& passedThrough)
 {
     const std::size_t nw = walls.size();
     using Loads = std::vector<WallLoad>;
@@ -398,6 +401,7 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
                         }
                         continue;
                     }
+                    if (delta > 2.0 * P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
                     // The contact area of a rigid wall lies on the wall's surface.
                     const double a = P.radius[i] - delta;
                     ContactGeometry g;
@@ -476,7 +480,7 @@ void World::computeForces()
     t0 = Clock::now();
     const double dt = settings.dt;
     dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
-        pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt);
+        pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt, mPassedThrough);
     });
     forEachIndex(n, [&](std::size_t i) {
         Vec3 f = particles.force[i], t = particles.torque[i];
@@ -497,7 +501,8 @@ void World::computeForces()
     t0 = Clock::now();
     if (!walls.empty()) {
         dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
-            mWallLoads = wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt);
+            mWallLoads = wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt,
+                                              mPassedThrough);
         });
     }
     profile.seconds[Profile::Walls] += secondsSince(t0);
@@ -572,8 +577,9 @@ bool World::advance()
     profile.seconds[Profile::Integrate] += secondsSince(t0);
     time += settings.dt;
     ++step;
-    if (!finite) {
-        mFailure = "the state became non-finite at step " + std::to_string(step) + ": " + diagnose();
+    if (!finite || mPassedThrough) {
+        mFailure = std::string(finite ? "a particle passed through another or through a wall" : "the state became non-finite") +
+                   " at step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + diagnose();
         return false;
     }
     t0 = Clock::now();

@@ -72,8 +72,10 @@ public:
     void finish(World& w, RunStatus status) override
     {
         if (mFile.id() < 0) return;
-        if (mSnapshots.empty() || mLastSnapshotStep != w.step) snapshot(w);
-        if (mSeries.empty() || mSeries.back().step != w.step) sample(w);
+        if (status != RunStatus::Failed) { // a failed state is never written as data
+            if (mSnapshots.empty() || mLastSnapshotStep != w.step) snapshot(w);
+            if (mSeries.empty() || mSeries.back().step != w.step) sample(w);
+        }
         writeSeries(w.walls.size());
         auto meta = h5::openGroup(mFile, "pellet");
         h5::attribute(meta, "status",

@@ -273,6 +273,20 @@ private:
     double mDensity;
 };
 
+/// One particle at a given place, with given velocity and spin (verification scenes).
+class SingleParticle final : public Plugin {
+public:
+    explicit SingleParticle(ParticleInit p) : mInit(p) {}
+    std::string_view name() const override { return "particle"; }
+    void setup(World& w, bool restarting) override
+    {
+        if (!restarting) w.particles.add(mInit);
+    }
+
+private:
+    ParticleInit mInit;
+};
+
 SizeSpec sizeSpec(const Params& p)
 {
     SizeSpec s;
@@ -361,6 +375,20 @@ void registerInsertion(Registry& r)
                                                       ctx.materials[m].density, p.vector("velocity"),
                                                       std::uint64_t(p.integer("attempts")), ctx.seed);
          }});
+    table.add({"particle",
+               "one particle with a given position, velocity and spin",
+               {vectorParam("position", "m", "centre", std::nullopt),
+                realParam("radius", "m", "radius", std::nullopt, 0.0, kInf, true),
+                stringParam("material", "material of the particle", std::nullopt),
+                vectorParam("velocity", "m/s", "initial velocity", Vec3{}),
+                vectorParam("omega", "rad/s", "initial angular velocity", Vec3{}),
+                boolParam("fixed", "not moved by the integrator", false)},
+               [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
+                   const std::uint16_t m = ctx.material("material", p.string("material"));
+                   return std::make_unique<SingleParticle>(
+                       ParticleInit{p.vector("position"), p.vector("velocity"), p.vector("omega"), p.real("radius"),
+                                    ctx.materials[m].density, m, p.flag("fixed") ? kFlagFixed : kFlagNone});
+               }});
     table.add({"file",
                "particles read from a CSV file with columns id,x,y,z,radius,vx,vy,vz (a header line first; "
                "gzip-compressed files are read as well)",

@@ -11,6 +11,7 @@
 #include "pellet/engine/walls.hpp"
 
 #include <array>
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -66,8 +67,9 @@ public:
     /// forces are kept, so the continuation is bitwise identical to an uninterrupted run.
     void initializeFromCheckpoint(std::vector<Vec3> referencePositions, const std::vector<SavedContact>& saved,
                                   std::uint64_t neighborBuilds);
-    /// Advances one time step. Returns false (and sets failure()) when the state became
-    /// non-finite; the state is then that of the failed step.
+    /// Advances one time step. Returns false (and sets failure()) when the step blew up: the
+    /// state became non-finite, or a sphere passed through another or a wall (overlap above the
+    /// smaller diameter). The state is then that of the failed step; plugins do not see it.
     bool advance();
 
     const std::optional<std::string>& failure() const { return mFailure; }
@@ -106,6 +108,7 @@ private:
     struct Kernels;
     std::unique_ptr<Kernels> mKernels; // the contact coefficient table and dispatch
     std::optional<std::string> mFailure;
+    std::atomic<bool> mPassedThrough{false}; // set by the contact kernels: the step blew up
 };
 
 } // namespace pellet
