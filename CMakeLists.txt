@@ -33,6 +33,7 @@ endif()
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(scenarios)
+add_subdirectory(analysis/verification)
 
 if(PELLET_BUILD_TESTS)
   enable_testing()

@@ -13,10 +13,13 @@ endfunction()
 
 pellet_test(test_engine
   engine/test_neighbors.cpp
-  engine/test_hertz_impact.cpp
-  engine/test_conservation.cpp
-  engine/test_determinism.cpp
-  engine/test_laws.cpp)
+  engine/test_determinism.cpp)
+pellet_test(test_verification verification/test_verification.cpp)
+target_link_libraries(test_verification PRIVATE pellet_verification)
+
+add_executable(test_verification_long verification/test_verification_long.cpp)
+target_link_libraries(test_verification_long PRIVATE pellet_verification GTest::gtest_main pellet_warnings)
+gtest_discover_tests(test_verification_long DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
 pellet_test(test_scenarios
   scenarios/test_pipe.cpp
   scenarios/test_restart.cpp

@@ -1,6 +1,7 @@
 #include "pellet/engine/material.hpp"
 #include "pellet/engine/contact_model.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -48,6 +49,9 @@ double restitutionBeta(double e)
 double thorntonGamma(double e)
 {
     if (e >= 1.0) return 0.0;
+    // gamma grows without bound as e -> 0 (infinite damping at e = 0); below 1e-4 the
+    // restitution is that of e = 1e-4, well within the 1e-3 the law is good for anyway.
+    e = std::max(e, 1e-4);
     // Thornton, Cummins & Cleary, Powder Technol. 233 (2013) 30, eq. for gamma(e); coefficients
     // as in ../shared/docs/verification.md 1.2.
     static constexpr double h[] = {-6.918798, -16.41105, 146.8049,  -796.4559, 2928.711,

@@ -54,6 +54,8 @@ RunOutcome runStages(World& world, const std::vector<Stage>& stages, bool restar
     for (; world.run.stage < stages.size(); ++world.run.stage, world.run.stageStartStep = world.step) {
         const Stage& stage = stages[world.run.stage];
         const std::uint64_t steps = stageSteps(stage, world.settings.dt);
+        for (std::size_t k = 0; k < world.walls.size(); ++k)
+            world.walls[k]->setVelocity(int(k) == stage.movingWall ? stage.wallVelocity : Vec3{});
         for (;;) {
             const std::uint64_t inStage = world.step - world.run.stageStartStep;
             if (inStage >= steps || conditionMet(world, stage, inStage)) break;
@@ -79,6 +81,7 @@ RunOutcome runStages(World& world, const std::vector<Stage>& stages, bool restar
             }
         }
     }
+    for (auto& wall : world.walls) wall->setVelocity({});
     return finish(RunStatus::Completed, "completed at t = " + std::to_string(world.time) + " s");
 }
 

@@ -402,12 +402,13 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
                         continue;
                     }
                     if (delta > 2.0 * P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
-                    // The contact area of a rigid wall lies on the wall's surface.
-                    const double a = P.radius[i] - delta;
+                    // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
+                    // benchmarks (angular momentum is not conserved at a wall anyway).
+                    const double a = P.radius[i];
                     ContactGeometry g;
                     g.overlap = delta;
                     g.normal = n;
-                    g.vRel = P.velocity[i] - cross(a * P.omega[i], n);
+                    g.vRel = P.velocity[i] - walls[w]->velocity() - cross(a * P.omega[i], n);
                     g.omegaRel = P.omega[i];
                     g.rEff = P.radius[i];
                     g.mEff = P.mass[i];
@@ -561,6 +562,7 @@ bool World::advance()
     auto t0 = Clock::now();
     double maxDisplacement2 = 0.0;
     firstHalfKick(maxDisplacement2);
+    for (auto& wall : walls) wall->move(settings.dt);
     profile.seconds[Profile::Integrate] += secondsSince(t0);
 
     const double halfSkin = 0.5 * settings.skin;

@@ -74,6 +74,7 @@ void writeCheckpoint(const World& w, const std::filesystem::path& path)
             auto g = h5::createGroup(wg, std::to_string(k));
             h5::write(g, "tangential", wt);
             h5::write(g, "rolling", wr);
+            h5::attribute(g, "displacement", w.walls[k]->displacement());
         }
         H5Fflush(f, H5F_SCOPE_GLOBAL);
     }
@@ -130,6 +131,8 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
         auto g = h5::openGroup(wg, std::to_string(k));
         const auto wt = h5::readVec3(g, "tangential"), wr = h5::readVec3(g, "rolling");
         if (wt.size() != n || wr.size() != n) throw std::runtime_error(path.string() + ": wall history size mismatch");
+        const auto d = h5::readVec3Attribute(g, "displacement");
+        w.walls[k]->setDisplacement(d);
         auto& hist = w.wallContactHistory(k);
         for (std::size_t i = 0; i < n; ++i) hist[i] = {wt[i], wr[i]};
     }

@@ -170,6 +170,13 @@ template <class T> T readAttribute(hid_t obj, const std::string& name)
     check(H5Aread(attr, nativeType<T>(), &value), "read attribute " + name);
     return value;
 }
+inline Vec3 readVec3Attribute(hid_t obj, const std::string& name)
+{
+    Handle attr(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
+    Vec3 v;
+    check(H5Aread(attr, H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
+    return v;
+}
 inline std::string readStringAttribute(hid_t obj, const std::string& name)
 {
     Handle attr(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);

@@ -165,9 +165,9 @@ struct Region {
 class RandomInsertion final : public Plugin {
 public:
     RandomInsertion(Region region, SizeSpec sizes, std::size_t count, std::uint16_t material, double density,
-                    Vec3 velocity, std::uint64_t attempts, std::uint64_t seed)
+                    Vec3 velocity, double velocitySpread, bool fixed, std::uint64_t attempts, std::uint64_t seed)
         : mRegion(region), mSizes(std::move(sizes)), mCount(count), mMaterial(material), mDensity(density),
-          mVelocity(velocity), mAttempts(attempts), mSeed(seed)
+          mVelocity(velocity), mVelocitySpread(velocitySpread), mFixed(fixed), mAttempts(attempts), mSeed(seed)
     {
     }
     std::string_view name() const override { return "random insertion"; }
@@ -196,7 +196,7 @@ public:
                     const Vec3 x = mRegion.sample(r, rng);
                     if (grid.free(x, r, maxR)) {
                         grid.add(x, r);
-                        placed[order[n]] = {x, mVelocity, {}, r, mDensity, mMaterial, kFlagNone};
+                        placed[order[n]] = {x, mVelocity, {}, r, mDensity, mMaterial, mFixed ? kFlagFixed : kFlagNone};
                         solidVolume += 4.0 / 3.0 * std::numbers::pi * r * r * r;
                         ok = true;
                     }
@@ -210,6 +210,10 @@ public:
                 throw SetupError(s.str());
             }
         }
+        // Drawn after all positions, so that a spread leaves the positions of a seed unchanged.
+        if (mVelocitySpread > 0.0)
+            for (auto& p : placed)
+                for (int k = 0; k < 3; ++k) p.velocity[k] += mVelocitySpread * rng.uniform(-1.0, 1.0);
         // Ids follow the drawn order, not the placement order.
         for (const auto& p : placed) w.particles.add(p);
     }
@@ -221,6 +225,8 @@ private:
     std::uint16_t mMaterial;
     double mDensity;
     Vec3 mVelocity;
+    double mVelocitySpread;
+    bool mFixed;
     std::uint64_t mAttempts, mSeed;
 };
 
@@ -353,6 +359,9 @@ void registerInsertion(Registry& r)
           realParam("min_diameter", "m", "normal and lognormal: truncation below", 0.0, 0.0),
           realParam("max_diameter", "m", "normal and lognormal: truncation above", kInf, 0.0),
           vectorParam("velocity", "m/s", "initial velocity of every particle", Vec3{}),
+          realParam("velocity_spread", "m/s", "adds to each velocity component a uniform random value in +-this", 0.0,
+                    0.0),
+          boolParam("fixed", "the particles are not moved by the integrator (a rough base, an obstacle)", false),
           intParam("attempts", "random positions tried per particle before giving up", 100000, 1, 1e9)},
          [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
              Region region;
@@ -372,7 +381,7 @@ void registerInsertion(Registry& r)
              }
              const std::uint16_t m = ctx.material("material", p.string("material"));
              return std::make_unique<RandomInsertion>(region, sizeSpec(p), std::size_t(p.integer("count")), m,
-                                                      ctx.materials[m].density, p.vector("velocity"),
+                                                      ctx.materials[m].density, p.vector("velocity"), p.real("velocity_spread"), p.flag("fixed"),
                                                       std::uint64_t(p.integer("attempts")), ctx.seed);
          }});
     table.add({"particle",

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <set>
 #include <sstream>
 
@@ -86,7 +87,11 @@ std::vector<ParamSpec> stageParams()
                                     "end the stage earlier once the kinetic energy is below this", std::nullopt, 0.0,
                                     kInf, true)),
             realParam("min_duration", "s", "the kinetic-energy condition is not checked before this", 0.0, 0.0),
-            intParam("check_interval", "steps between checks of the condition", 100, 1, 1e9)};
+            intParam("check_interval", "steps between checks of the condition", 100, 1, 1e9),
+            intParam("moving_wall", "index (from 0, in the order of the [[wall]] tables) of a wall that translates "
+                                    "during this stage; -1: none",
+                     -1, -1, 1e6),
+            vectorParam("wall_velocity", "m/s", "velocity of the moving wall during this stage", Vec3{})};
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -488,6 +493,12 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
         s.kineticEnergyBelow = optionalReal(*stages[k], "until_kinetic_energy_below", p);
         s.minDuration = p.real("min_duration");
         s.checkInterval = std::uint64_t(p.integer("check_interval"));
+        s.movingWall = int(p.integer("moving_wall"));
+        s.wallVelocity = p.vector("wall_velocity");
+        if (s.movingWall >= int(world.walls.size()))
+            fail(w, stages[k]->get("moving_wall")->source(), "moving_wall",
+                 "there is no wall " + std::to_string(s.movingWall) + " (the scene has " +
+                     std::to_string(world.walls.size()) + ", counted from 0)");
         scene.stages.push_back(s);
     }
     return scene;
@@ -503,14 +514,17 @@ void prepareScene(Scene& scene, bool restarting, bool setupOthers)
 
     // Every pair of materials that can meet needs its interaction.
     const std::size_t nm = w.materials.size();
-    std::set<std::uint16_t> particleMaterials(w.particles.material.begin(), w.particles.material.end());
-    std::set<std::uint16_t> partners = particleMaterials;
-    for (const auto& wall : w.walls) partners.insert(wall->material());
-    for (auto a : particleMaterials)
-        for (auto b : partners)
-            if (!scene.interactionDefined[a * nm + b])
+    std::map<std::uint16_t, std::size_t> count;
+    for (auto m : w.particles.material) ++count[m];
+    std::set<std::uint16_t> wallMaterials;
+    for (const auto& wall : w.walls) wallMaterials.insert(wall->material());
+    for (const auto& [a, na] : count)
+        for (std::uint16_t b = 0; b < nm; ++b) {
+            const bool canMeet = wallMaterials.count(b) || (b == a ? na > 1 : count.count(b) > 0);
+            if (canMeet && !scene.interactionDefined[a * nm + b])
                 throw SceneError(file + ": no [[interaction]] for materials '" + w.materials[a].name + "' and '" +
                                  w.materials[b].name + "', which can touch");
+        }
 
     const double dmax = 2.0 * *std::max_element(w.particles.radius.begin(), w.particles.radius.end());
     w.settings.skin = scene.requestedSkin ? *scene.requestedSkin : scene.skinFraction * dmax;

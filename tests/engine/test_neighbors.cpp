@@ -49,15 +49,23 @@ PairSet touching(const World& w)
     return s;
 }
 
-/// A random polydisperse gas: radii log-uniform over a factor `ratio`, a few overlaps allowed.
+/// A random polydisperse gas: radii log-uniform over a factor `ratio`, no overlaps.
 void randomGas(World& w, std::size_t n, double ratio, std::uint32_t seed)
 {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
-    const double rmin = 1e-3, box = 0.08;
+    const double rmin = 1e-3, box = 0.16; // solid fraction about 0.1
     for (std::size_t k = 0; k < n; ++k) {
         const double r = rmin * std::pow(ratio, u(rng));
-        w.particles.add({{box * u(rng), box * u(rng), box * u(rng)},
+        Vec3 x;
+        bool free = false;
+        while (!free) {
+            x = {box * u(rng), box * u(rng), box * u(rng)};
+            free = true;
+            for (std::size_t j = 0; j < w.particles.size() && free; ++j)
+                free = norm(x - w.particles.position[j]) > r + w.particles.radius[j];
+        }
+        w.particles.add({x,
                          {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
                          {},
                          r,

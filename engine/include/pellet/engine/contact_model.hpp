@@ -118,17 +118,22 @@ inline ContactForce evaluateContact(const ContactModel& model, const PairCoeffic
     }
     if constexpr (D == NormalDamping::NonAttractive) fn = std::max(fn, 0.0);
 
-    // Tangential spring with Coulomb limit (LIGGGHTS "tangential history").
+    // Tangential spring with the Coulomb limit (LIGGGHTS "tangential history"): a spring beyond
+    // mu |F_n| slides, is scaled back to the limit and has no dashpot; below it the dashpot is
+    // added, and the sum is capped as well, so friction never exceeds mu |F_n|
+    // (docs/contact-models.md).
     h.tangential = rotateOntoPlane(h.tangential, n) + vt * dt;
     Vec3 ft = -kt * h.tangential;
     const double ftMax = c.friction * std::abs(fn);
-    const double springForce2 = norm2(ft);
-    if (springForce2 > ftMax * ftMax) {
-        const double ratio = ftMax / std::sqrt(springForce2);
+    const double spring2 = norm2(ft);
+    if (spring2 > ftMax * ftMax) {
+        const double ratio = ftMax / std::sqrt(spring2);
         ft *= ratio;
         h.tangential *= ratio;
     } else {
         ft -= c.tangentialDampingFactor * std::sqrt(kt * g.mEff) * vt;
+        const double total2 = norm2(ft);
+        if (total2 > ftMax * ftMax) ft *= ftMax / std::sqrt(total2);
     }
 
     Vec3 rollingTorque;

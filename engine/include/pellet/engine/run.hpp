@@ -20,6 +20,8 @@ struct Stage {
     std::optional<double> kineticEnergyBelow; ///< end when KE < this [J]
     double minDuration = 0.0;                 ///< the condition is not checked before this [s]
     std::uint64_t checkInterval = 100;        ///< steps between checks of the condition
+    int movingWall = -1;                      ///< index of a wall that moves during the stage, or -1
+    Vec3 wallVelocity;                        ///< its velocity [m/s]
 };
 
 struct Progress {

@@ -23,8 +23,17 @@ public:
     virtual std::string describe() const = 0;
     std::uint16_t material() const { return mMaterial; }
 
+    /// Walls translate rigidly (a stage can move one): velocity [m/s] and displacement [m]
+    /// from the position the scene gave.
+    const Vec3& velocity() const { return mVelocity; }
+    const Vec3& displacement() const { return mDisplacement; }
+    void setVelocity(const Vec3& v) { mVelocity = v; }
+    void setDisplacement(const Vec3& d) { mDisplacement = d; }
+    void move(double dt) { mDisplacement += dt * mVelocity; }
+
 private:
     std::uint16_t mMaterial;
+    Vec3 mVelocity, mDisplacement;
 };
 
 /// An infinite plane through point with a unit normal pointing into the granular domain.
@@ -33,7 +42,7 @@ public:
     PlaneWall(const Vec3& point, const Vec3& normal, std::uint16_t material);
     bool touch(const Vec3& x, double r, double& delta, Vec3& normal) const override
     {
-        const double gap = dot(x - mPoint, mNormal);
+        const double gap = dot(x - mPoint - displacement(), mNormal);
         delta = r - gap;
         normal = mNormal;
         return delta > 0.0;
@@ -56,7 +65,7 @@ public:
                  double sMax = std::numeric_limits<double>::infinity());
     bool touch(const Vec3& x, double r, double& delta, Vec3& normal) const override
     {
-        const Vec3 rel = x - mAxisPoint;
+        const Vec3 rel = x - mAxisPoint - displacement();
         const double s = dot(rel, mAxis);
         if (s < mSMin || s > mSMax) return false;
         const Vec3 radial = rel - s * mAxis;

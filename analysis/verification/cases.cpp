@@ -1,0 +1,595 @@
+#include "cases.hpp"
+
+#include "session.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+namespace pellet::verification {
+
+namespace {
+
+std::filesystem::path gSource = PELLET_SOURCE_DIR;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+constexpr double kPi = std::numbers::pi;
+const std::string kChungOoi = "Chung & Ooi (2011); verification.md 1.3";
+
+Scene load(const std::string& name)
+{
+    return loadPrepared(gSource / "scenarios/cases/verification" / name, {}, false);
+}
+
+Check rel(std::string bench, std::string what, double expected, double measured, double tol, std::string source)
+{
+    return {std::move(bench), std::move(what), expected, measured, tol, Check::Relative, std::move(source)};
+}
+Check abs(std::string bench, std::string what, double expected, double measured, double tol, std::string source)
+{
+    return {std::move(bench), std::move(what), expected, measured, tol, Check::Absolute, std::move(source)};
+}
+Check atLeast(std::string bench, std::string what, double bound, double measured, std::string source)
+{
+    return {std::move(bench), std::move(what), bound, measured, 0.0, Check::AtLeast, std::move(source)};
+}
+
+/// The effective properties of the contact between particle 0 and particle 1 (or wall 0).
+struct Pair {
+    double eStar, rEff, mEff;
+};
+Pair pairOf(const World& w, bool wall)
+{
+    const auto& P = w.particles;
+    const Material& a = w.materials[P.material[0]];
+    const Material& b = w.materials[wall ? w.walls[0]->material() : P.material[1]];
+    Pair p;
+    p.eStar = 1.0 / ((1 - a.poissonRatio * a.poissonRatio) / a.youngsModulus +
+                     (1 - b.poissonRatio * b.poissonRatio) / b.youngsModulus);
+    p.rEff = wall ? P.radius[0] : P.radius[0] * P.radius[1] / (P.radius[0] + P.radius[1]);
+    p.mEff = wall ? P.mass[0] : P.mass[0] * P.mass[1] / (P.mass[0] + P.mass[1]);
+    return p;
+}
+
+struct Hertz {
+    double overlap, force, duration;
+};
+/// Elastic Hertz impact at relative normal speed v (verification.md 1.1, exact).
+Hertz hertz(const Pair& p, double v)
+{
+    const double d = std::pow(15.0 * p.mEff * v * v / (16.0 * p.eStar * std::sqrt(p.rEff)), 0.4);
+    return {d, 4.0 / 3.0 * p.eStar * std::sqrt(p.rEff) * std::pow(d, 1.5), 2.9433 * d / v};
+}
+
+struct Impact {
+    double maxOverlap = 0.0, maxForce = 0.0, duration = 0.0;
+    std::vector<Vec3> v, omega; // after, by id
+};
+
+/// Steps an initialised-on-demand world until the contacts that formed have opened again.
+Impact runImpact(World& w, std::size_t maxSteps)
+{
+    w.initialize();
+    Impact out;
+    bool touched = false;
+    for (std::size_t k = 0; k < maxSteps; ++k) {
+        if (!w.advance()) throw std::runtime_error("verification run failed: " + *w.failure());
+        double overlap = 0.0, force = 0.0;
+        for (std::size_t p = 0; p < w.pairs().overlap.size(); ++p) {
+            overlap = std::max(overlap, w.pairs().overlap[p]);
+            force = std::max(force, w.pairs().normalForce[p]);
+        }
+        for (const auto& c : w.wallContacts())
+            for (std::size_t i = 0; i < c.overlap.size(); ++i) {
+                overlap = std::max(overlap, c.overlap[i]);
+                force = std::max(force, c.normalForce[i]);
+            }
+        if (overlap > 0.0) {
+            touched = true;
+            out.duration += w.settings.dt;
+            out.maxOverlap = std::max(out.maxOverlap, overlap);
+            out.maxForce = std::max(out.maxForce, force);
+        } else if (touched) {
+            break;
+        }
+    }
+    for (std::uint32_t i : w.particles.indexById()) {
+        out.v.push_back(w.particles.velocity[i]);
+        out.omega.push_back(w.particles.omega[i]);
+    }
+    return out;
+}
+
+void setVelocity(World& w, ParticleId id, Vec3 v, Vec3 omega)
+{
+    const std::uint32_t i = w.particles.indexById()[id];
+    w.particles.velocity[i] = v;
+    w.particles.omega[i] = omega;
+}
+
+void setInteraction(World& w, double e, double mu)
+{
+    for (std::uint16_t a = 0; a < w.materials.size(); ++a)
+        for (std::uint16_t b = 0; b < w.materials.size(); ++b) {
+            Interaction in = w.materials.interaction(a, b);
+            in.restitution = e;
+            in.friction = mu;
+            w.materials.setInteraction(a, b, in);
+        }
+}
+
+// 0.5 %: the issue's tolerance for the elastic impacts; at 1000 steps per contact the time
+// discretisation contributes below 0.1 %.
+constexpr double kHertzTol = 5e-3;
+
+Results elasticImpact(const std::string& scene, const std::string& bench, bool wall, double speed, Hertz published)
+{
+    Scene s = load(scene);
+    const Pair pair = pairOf(*s.world, wall);
+    const Hertz exact = hertz(pair, speed);
+    const Impact got = runImpact(*s.world, 100000);
+    Results r;
+    r.checks.push_back(rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol, "Hertz, verification.md 1.1"));
+    r.checks.push_back(rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol, "Hertz, verification.md 1.1"));
+    r.checks.push_back(rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol, "Hertz, verification.md 1.1"));
+    r.checks.push_back(rel(bench, "F_max [N] (published)", published.force, got.maxForce, kHertzTol, kChungOoi));
+    r.checks.push_back(rel(bench, "delta_max [m] (published)", published.overlap, got.maxOverlap, kHertzTol, kChungOoi));
+    r.checks.push_back(rel(bench, "t_c [s] (published)", published.duration, got.duration, kHertzTol, kChungOoi));
+    const double vAfter = wall ? got.v[0].x : got.v[0].x - got.v[1].x;
+    // Elastic: the rebound speed equals the impact speed (energy is conserved).
+    r.checks.push_back(abs(bench, "restitution (e = 1)", 1.0, vAfter / speed, 1e-6, "energy conservation"));
+    return r;
+}
+
+} // namespace
+
+bool Check::passed() const { return std::isfinite(measured) && error() <= tolerance; }
+double Check::error() const
+{
+    switch (kind) {
+    case Relative: return std::abs(measured / expected - 1.0);
+    case Absolute: return std::abs(measured - expected);
+    case AtLeast: return std::max(0.0, expected - measured);
+    }
+    return kNaN;
+}
+
+void Results::add(const Results& r)
+{
+    checks.insert(checks.end(), r.checks.begin(), r.checks.end());
+    curves.insert(curves.end(), r.curves.begin(), r.curves.end());
+}
+
+void setSourceDir(const std::filesystem::path& dir) { gSource = dir; }
+
+Results chungOoi1()
+{
+    Results r = elasticImpact("chung_ooi_1_glass.toml", "Chung & Ooi 1, glass spheres", false, 20.0, {274.1e-6, 10.70e3, 40.3e-6});
+    r.add(elasticImpact("chung_ooi_1_limestone.toml", "Chung & Ooi 1, limestone spheres", false, 20.0, {368.3e-6, 7.11e3, 54.2e-6}));
+    return r;
+}
+
+Results chungOoi2()
+{
+    Results r = elasticImpact("chung_ooi_2_aluminium.toml", "Chung & Ooi 2, Al sphere on rigid wall", true, 0.2, {49.7e-6, 11.37e3, 0.732e-3});
+    r.add(elasticImpact("chung_ooi_2_magnesium.toml", "Chung & Ooi 2, Mg sphere on rigid wall", true, 0.2, {52.1e-6, 7.23e3, 0.767e-3}));
+    return r;
+}
+
+Results chungOoi3()
+{
+    // Viscoelastic damping reproduces e to 1e-7 in the continuous ODE and the non-attractive
+    // (Thornton 2013) one to 1e-3 for e <= 0.9 (verification.md 1.2): 1e-3 is the issue's bound.
+    Results r;
+    for (auto damping : {NormalDamping::Viscoelastic, NormalDamping::NonAttractive}) {
+        const std::string name = damping == NormalDamping::Viscoelastic ? "viscoelastic" : "non-attractive";
+        Curve c{"chung_ooi_3_" + name, "requested e", "measured e (3.9 m/s)", {}, {}, {}};
+        for (double e : {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0}) {
+            for (double v : {0.01, 3.9, 10.0}) {
+                Scene s = load("chung_ooi_3.toml");
+                World& w = *s.world;
+                w.contactModel.damping = damping;
+                setInteraction(w, e, 0.0);
+                setVelocity(w, 0, {-v, 0, 0}, {});
+                // 2000 steps per contact at this speed.
+                w.settings.dt = hertz(pairOf(w, true), v).duration / 2000.0;
+                const Impact got = runImpact(w, 400000);
+                const double measured = got.v[0].x / v;
+                if (v == 3.9) {
+                    c.x.push_back(e);
+                    c.measured.push_back(measured);
+                    c.expected.push_back(e);
+                }
+                // The polynomial of the non-attractive law is poor near e = 1 (0.98 -> 0.972).
+                if (damping == NormalDamping::NonAttractive && e > 0.9) continue;
+                r.checks.push_back(abs("Chung & Ooi 3, " + name + ", v = " + std::to_string(v).substr(0, 4) + " m/s",
+                                       "restitution for e = " + std::to_string(e).substr(0, 3), e, measured, 1e-3,
+                                       "requested value; verification.md 1.2"));
+            }
+        }
+        r.curves.push_back(c);
+    }
+    return r;
+}
+
+Results chungOoi4()
+{
+    const double V = 3.9, mu = 0.092, e = 0.98, R = 2.5e-3;
+    Results r;
+    Curve et{"chung_ooi_4_tangential_restitution", "incidence angle [deg]", "e_t = V_t'/V_t", {}, {}, {}};
+    Curve spin{"chung_ooi_4_spin", "incidence angle [deg]", "omega' [rad/s]", {}, {}, {}};
+    for (int i = 1; i <= 17; ++i) {
+        const double deg = 5.0 * i, th = deg * kPi / 180.0;
+        Scene s = load("chung_ooi_4.toml");
+        setVelocity(*s.world, 0, {V * std::sin(th), 0, -V * std::cos(th)}, {});
+        const Impact got = runImpact(*s.world, 400000);
+        const double etMeasured = got.v[0].x / (V * std::sin(th));
+        const bool sliding = std::tan(th) > 3.5 * mu * (1 + e);
+        const double etTheory = 1.0 - mu * (1 + e) / std::tan(th);
+        const double spinTheory = 2.5 * mu * (1 + e) * V * std::cos(th) / R;
+        et.x.push_back(deg);
+        et.measured.push_back(etMeasured);
+        et.expected.push_back(sliding ? etTheory : kNaN);
+        spin.x.push_back(deg);
+        spin.measured.push_back(got.omega[0].y);
+        spin.expected.push_back(sliding ? spinTheory : kNaN);
+        if (!sliding || deg < 40) continue; // 35 deg is on the edge of the branch (32.5 deg)
+        // 1 %: the issue's bound for the gross-sliding branch (rigid-body theory).
+        r.checks.push_back(rel("Chung & Ooi 4, " + std::to_string(int(deg)) + " deg", "e_t", etTheory, etMeasured, 0.01,
+                               "rigid-body sliding, verification.md 1.3"));
+        r.checks.push_back(rel("Chung & Ooi 4, " + std::to_string(int(deg)) + " deg", "omega' [rad/s]", spinTheory,
+                               got.omega[0].y, 0.01, "rigid-body sliding, verification.md 1.3"));
+    }
+    r.curves.push_back(et);
+    r.curves.push_back(spin);
+    return r;
+}
+
+Results chungOoi5()
+{
+    const double Vn = 5.0, mu = 0.3, R = 10e-6;
+    Results r;
+    Curve recoil{"chung_ooi_5_recoil", "psi = V_t/(mu V_n)", "V_s'/(mu V_n')", {}, {}, {}};
+    Curve spin{"chung_ooi_5_spin", "psi = V_t/(mu V_n)", "R omega'/(mu V_n)", {}, {}, {}};
+    for (double psi : {0.5, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 14.0}) {
+        Scene s = load("chung_ooi_5.toml");
+        setVelocity(*s.world, 0, {psi * mu * Vn, 0, -Vn}, {});
+        const Impact got = runImpact(*s.world, 400000);
+        const double vnAfter = got.v[0].z;
+        const double slip = got.v[0].x - R * got.omega[0].y; // contact point, below the centre
+        const double measuredRecoil = slip / (mu * vnAfter), measuredSpin = R * got.omega[0].y / (mu * Vn);
+        const bool sliding = psi > 7.0;
+        recoil.x.push_back(psi);
+        recoil.measured.push_back(measuredRecoil);
+        recoil.expected.push_back(sliding ? psi - 7.0 : kNaN);
+        spin.x.push_back(psi);
+        spin.measured.push_back(measuredSpin);
+        spin.expected.push_back(sliding ? 5.0 : kNaN);
+        if (!sliding) continue;
+        const std::string b = "Chung & Ooi 5, psi = " + std::to_string(int(psi));
+        r.checks.push_back(rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01, "rigid-body sliding, verification.md 1.3"));
+        r.checks.push_back(rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01, "rigid-body sliding, verification.md 1.3"));
+    }
+    r.curves.push_back(recoil);
+    r.curves.push_back(spin);
+    return r;
+}
+
+namespace {
+/// Tests 6 and 8: a spinning sphere (id 0) lands on a plane or a heavy sphere at 0.2 m/s.
+Results spinningImpact(const std::string& scene, const std::string& bench, const std::string& curveName)
+{
+    const double Vn = 0.2, mu = 0.4, e = 0.5, R = 0.10;
+    Results r;
+    Curve c{curveName, "x = 3.5 mu (1+e) V_n / V_s", "beta_t = -V_s'/V_s", {}, {}, {}};
+    for (double x : {0.1, 0.2, 0.3, 0.5, 0.7, 0.9, 1.2, 1.5, 2.0, 3.0, 5.0, 10.0}) {
+        const double vs = 3.5 * mu * (1 + e) * Vn / x; // slip speed of the contact point before
+        Scene s = load(scene);
+        setVelocity(*s.world, 0, {0, 0, -Vn}, {0, vs / R, 0});
+        const Impact got = runImpact(*s.world, 400000);
+        const double slipBefore = -vs, slipAfter = got.v[0].x - R * got.omega[0].y;
+        const double beta = -slipAfter / slipBefore;
+        c.x.push_back(x);
+        c.measured.push_back(beta);
+        c.expected.push_back(x < 1.0 ? x - 1.0 : kNaN);
+        if (x >= 0.75) continue; // near x = 1 the sliding branch meets the compliant one
+        r.checks.push_back(rel(bench + ", x = " + std::to_string(x).substr(0, 3), "beta_t", x - 1.0, beta, 0.01,
+                               "rigid-body sliding, verification.md 1.3"));
+    }
+    r.curves.push_back(c);
+    return r;
+}
+} // namespace
+
+Results chungOoi6() { return spinningImpact("chung_ooi_6.toml", "Chung & Ooi 6", "chung_ooi_6_beta"); }
+Results chungOoi8() { return spinningImpact("chung_ooi_8.toml", "Chung & Ooi 8", "chung_ooi_8_beta"); }
+
+Results chungOoi7()
+{
+    Results r;
+    for (double w0 : {0.5, 5.0, 10.0, 23.0}) {
+        Scene s = load("chung_ooi_7.toml");
+        setVelocity(*s.world, 0, {-0.2, 0, 0}, {0, 0, w0});
+        setVelocity(*s.world, 1, {0.2, 0, 0}, {0, 0, -w0});
+        const Impact got = runImpact(*s.world, 400000);
+        const std::string b = "Chung & Ooi 7, omega = " + std::to_string(w0).substr(0, 4) + " rad/s";
+        // No slip at the contact: spins unchanged and no tangential velocity, to round-off.
+        r.checks.push_back(rel(b, "omega'", w0, got.omega[0].z, 1e-9, "equal contact-point velocities, verification.md 1.3"));
+        r.checks.push_back(abs(b, "V_t' [m/s]", 0.0, got.v[0].y, 1e-12, "equal contact-point velocities"));
+        r.checks.push_back(abs(b, "normal restitution", 0.5, (got.v[0].x - got.v[1].x) / 0.4, 1e-3, "requested e"));
+    }
+    return r;
+}
+
+Results slidingToRolling()
+{
+    const double v0 = 1.0, mu = 0.1, g = 9.81;
+    const double tRoll = 2 * v0 / (7 * mu * g);
+    Results r;
+    // Two time steps and two tangential stiffnesses (k_t/k_n = 2(1-nu)/(2-nu) through nu).
+    for (auto [dt, nu] : {std::pair{1e-5, 0.3}, std::pair{4e-6, 0.3}, std::pair{1e-5, 0.45}}) {
+        Scene s = load("sliding_rolling.toml");
+        World& w = *s.world;
+        if (nu != 0.3) {
+            MaterialTable m;
+            m.add({"glass", w.materials[0].youngsModulus, nu, w.materials[0].density});
+            m.setInteraction(0, 0, w.materials.interaction(0, 0));
+            w.materials = m;
+        }
+        w.settings.dt = dt;
+        w.initialize();
+        const double R = w.particles.radius[0];
+        double rolledAt = -1.0;
+        while (w.time < 1.5 * tRoll) {
+            if (!w.advance()) throw std::runtime_error(*w.failure());
+            const double slip = w.particles.velocity[0].x - R * w.particles.omega[0].y;
+            if (rolledAt < 0 && slip < 1e-3 * v0) rolledAt = w.time;
+        }
+        const std::string b = "sliding to rolling, dt = " + std::to_string(dt).substr(0, 7) + " s, nu = " + std::to_string(nu).substr(0, 4);
+        r.checks.push_back(rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01, "verification.md 1.6"));
+        r.checks.push_back(rel(b, "t_roll [s]", tRoll, rolledAt, 0.01, "verification.md 1.6"));
+    }
+    return r;
+}
+
+Results rollingResistance()
+{
+    Results r;
+    {
+        Scene s = load("rolling_constant_torque.toml");
+        World& w = *s.world;
+        w.initialize();
+        const double v0 = w.particles.velocity[0].x, muR = w.materials.interaction(0, 0).rollingFriction, g = 9.81;
+        const double distance = v0 * v0 / (2 * (5.0 / 7.0) * muR * g);
+        const double x0 = w.particles.position[0].x;
+        const double tStop = v0 / ((5.0 / 7.0) * muR * g);
+        while (w.time < 1.3 * tStop)
+            if (!w.advance()) throw std::runtime_error(*w.failure());
+        r.checks.push_back(rel("constant-torque rolling resistance", "stop distance [m]", distance,
+                               w.particles.position[0].x - x0, 0.01, "rigid body: s = v0^2 / (2 (5/7) mu_r g)"));
+        r.checks.push_back(abs("constant-torque rolling resistance", "speed at rest [m/s]", 0.0, w.particles.velocity[0].x,
+                               1e-5, "at rest after t_stop, no creep or chatter"));
+    }
+    for (std::string which : {"hold", "roll"}) {
+        Scene s = load("rolling_incline_" + which + ".toml");
+        World& w = *s.world;
+        w.initialize();
+        const double x0 = w.particles.position[0].x, R = w.particles.radius[0];
+        while (w.time < 0.5)
+            if (!w.advance()) throw std::runtime_error(*w.failure());
+        const double moved = w.particles.position[0].x - x0;
+        if (which == "hold") // the spring's elastic give only: well below a radius
+            r.checks.push_back(abs("spring-dashpot rolling, incline below its angle", "displacement / R after 0.5 s", 0.0,
+                                   moved / R, 0.01, "static: tan(theta) < mu_r"));
+        else // rolls on at nearly (5/7) g (sin - mu_r cos) t^2 / 2: several radii in 0.5 s
+            r.checks.push_back(atLeast("spring-dashpot rolling, incline above its angle", "displacement / R after 0.5 s",
+                                       1.0, moved / R, "rolls: tan(theta) > mu_r"));
+    }
+    return r;
+}
+
+namespace {
+
+/// Hertz elastic energy (8/15) E* sqrt(R*) delta^(5/2) of every touching contact (one material).
+double hertzEnergy(const World& w)
+{
+    const Material& m = w.materials[0];
+    const double eStar = m.youngsModulus / (2.0 * (1.0 - m.poissonRatio * m.poissonRatio));
+    const auto& P = w.particles;
+    const auto& L = w.pairs();
+    double u = 0.0;
+    for (std::size_t i = 0; i + 1 < L.offset.size(); ++i)
+        for (auto p = L.offset[i]; p < L.offset[i + 1]; ++p)
+            if (L.overlap[p] > 0.0) {
+                const double rj = P.radius[L.partner[p]];
+                const double rEff = P.radius[i] * rj / (P.radius[i] + rj);
+                u += 8.0 / 15.0 * eStar * std::sqrt(rEff) * std::pow(L.overlap[p], 2.5);
+            }
+    for (const auto& c : w.wallContacts())
+        for (std::size_t i = 0; i < c.overlap.size(); ++i)
+            if (c.overlap[i] > 0.0) u += 8.0 / 15.0 * eStar * std::sqrt(P.radius[i]) * std::pow(c.overlap[i], 2.5);
+    return u;
+}
+
+/// The largest |E(t) / E0 - 1| (or the largest E(t) / E0 - 1 when signed) over a run.
+double energyDrift(World& w, std::size_t steps, bool signedGain)
+{
+    w.initialize();
+    const double e0 = w.kineticEnergy() + hertzEnergy(w);
+    double worst = signedGain ? -1.0 : 0.0;
+    for (std::size_t k = 0; k < steps; ++k) {
+        if (!w.advance()) throw std::runtime_error(*w.failure());
+        const double d = (w.kineticEnergy() + hertzEnergy(w)) / e0 - 1.0;
+        worst = std::max(worst, signedGain ? d : std::abs(d));
+    }
+    return worst;
+}
+
+struct Bed {
+    double solidFraction, top, bottomLoad, weight;
+};
+
+/// Settles a poured scene and measures its interior solid fraction and bottom load.
+Bed settle(const std::string& scene, double margin, bool box)
+{
+    Session s = runScene(gSource / "scenarios/cases/verification" / scene, {});
+    if (s.outcome.status != RunStatus::Completed) throw std::runtime_error(s.outcome.message);
+    const World& w = *s.scene.world;
+    const auto& P = w.particles;
+    Bed b{};
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        b.top = std::max(b.top, P.position[i].z + P.radius[i]);
+        b.weight += 9.81 * P.mass[i];
+    }
+    for (std::size_t k = 0; k < w.walls.size(); ++k)
+        if (auto* plane = dynamic_cast<const PlaneWall*>(w.walls[k].get()); plane && plane->normal().z > 0.5)
+            b.bottomLoad = -w.wallLoads()[k].total().z;
+    if (box) { // interior of the 16 mm box, above the rough base (fixed particles)
+        double base = 0.0;
+        for (std::size_t i = 0; i < P.size(); ++i)
+            if (P.flags[i] & kFlagFixed) base = std::max(base, P.position[i].z + P.radius[i]);
+        const double d = 2.0 * P.radius[0], lo = margin * d, hi = 0.016 - margin * d;
+        const double zLo = base + 2.0 * d, zHi = b.top - 3.0 * d;
+        double volume = 0.0;
+        for (std::size_t i = 0; i < P.size(); ++i) {
+            const Vec3& x = P.position[i];
+            if (!(P.flags[i] & kFlagFixed) && x.x > lo && x.x < hi && x.y > lo && x.y < hi && x.z > zLo && x.z < zHi)
+                volume += 4.0 / 3.0 * kPi * std::pow(P.radius[i], 3);
+        }
+        b.solidFraction = volume / ((hi - lo) * (hi - lo) * (zHi - zLo));
+    }
+    return b;
+}
+
+} // namespace
+
+Results energy(bool quick)
+{
+    Results r;
+    const std::size_t steps = quick ? 10000 : 100000;
+    double elasticDrift;
+    {
+        Scene s = load("energy_elastic_gas.toml");
+        elasticDrift = energyDrift(*s.world, steps, false);
+        r.checks.push_back(abs("elastic frictionless gas, 1000 spheres, " + std::to_string(steps) + " steps",
+                               "max |E/E0 - 1|", 0.0, elasticDrift, 1e-4, "energy conservation (issue 3 bound)"));
+    }
+    {
+        Scene s = load("energy_friction_gas.toml");
+        const double gain = energyDrift(*s.world, steps / 2, true);
+        // Friction only dissipates: no gain beyond the integrator's own error of the elastic gas.
+        r.checks.push_back(abs("gas with friction 0.5 and e = 1", "max (KE + U_n)/E0 - 1, gain only", 0.0,
+                               std::max(gain, 0.0), std::max(elasticDrift, 1e-12), "no energy gain at grazing impacts"));
+    }
+    {
+        Scene s = load("momentum_cloud.toml");
+        World& w = *s.world;
+        w.initialize();
+        const Vec3 p0 = w.momentum(), l0 = w.angularMomentum();
+        double pScale = 0.0, lScale = 0.0;
+        for (std::size_t i = 0; i < w.particles.size(); ++i) {
+            pScale += w.particles.mass[i] * norm(w.particles.velocity[i]);
+            lScale += w.particles.mass[i] * norm(w.particles.position[i]) * norm(w.particles.velocity[i]);
+        }
+        std::size_t contacts = 0;
+        for (int k = 0; k < 3000; ++k) {
+            if (!w.advance()) throw std::runtime_error(*w.failure());
+            contacts += w.touchingPairs();
+        }
+        // Round-off: 1e-12 of the scale is about 1e4 ulps, summed over all contacts and steps.
+        r.checks.push_back(abs("300 colliding spheres, friction, rolling, no walls", "|P - P0| / sum m|v|", 0.0,
+                               norm(w.momentum() - p0) / pScale, 1e-12, "momentum conservation"));
+        r.checks.push_back(abs("300 colliding spheres, friction, rolling, no walls", "|L - L0| / sum m|x||v|", 0.0,
+                               norm(w.angularMomentum() - l0) / lScale, 1e-12, "angular momentum conservation"));
+        r.checks.push_back(atLeast("300 colliding spheres, friction, rolling, no walls", "contact-steps (it did collide)",
+                                   1000.0, double(contacts), "precondition"));
+    }
+    return r;
+}
+
+Results packing(bool quick)
+{
+    Results r;
+    if (quick) return r;
+    const std::string source = "Silbert et al., Phys. Rev. E 65, 031304 (2002): random packings of monodisperse spheres "
+                               "poured under gravity";
+    const Bed frictionless = settle("packing_frictionless.toml", 3.5, true);
+    // About 0.64 (random close packing) without friction: 0.62-0.66 accepted.
+    r.checks.push_back(abs("poured bed, 3500 spheres on a rough base, mu = 0", "interior solid fraction", 0.64, frictionless.solidFraction,
+                           0.02, source));
+    const Bed friction = settle("packing_friction.toml", 3.5, true);
+    // 0.55-0.60 with mu = 0.5.
+    r.checks.push_back(abs("poured bed, 3500 spheres on a rough base, mu = 0.5", "interior solid fraction", 0.575, friction.solidFraction,
+                           0.025, source));
+    return r;
+}
+
+Results janssen(bool quick)
+{
+    Results r;
+    if (quick) return r;
+    const double D = 0.010, muWall = 0.5;
+    Curve c{"janssen", "fill height H [m]", "bottom load / weight", {}, {}, {}};
+    std::vector<double> K, load;
+    for (int n : {1000, 2000, 3000}) {
+        // Settle (first stage), then lower the bottom (second stage) and average its load over the
+        // last 40 % of the lowering, when the bed slides steadily along the whole wall.
+        Scene sc = loadPrepared(gSource / "scenarios/cases/verification" / ("janssen_" + std::to_string(n) + ".toml"), {}, true);
+        World& w = *sc.world;
+        const std::vector<Stage> settleOnly(sc.stages.begin(), sc.stages.begin() + 1);
+        if (runStages(w, settleOnly, false, {}).status != RunStatus::Completed) throw std::runtime_error(*w.failure());
+        const Stage& lower = sc.stages.at(1);
+        w.walls[std::size_t(lower.movingWall)]->setVelocity(lower.wallVelocity);
+        const auto steps = std::uint64_t(lower.duration / w.settings.dt);
+        double loadSum = 0.0;
+        for (std::uint64_t k = 0; k < steps; ++k) {
+            if (!w.advance()) throw std::runtime_error(*w.failure());
+            if (10 * k >= 6 * steps) loadSum -= w.wallLoads()[std::size_t(lower.movingWall)].total().z;
+        }
+        const double bottomLoad = loadSum / double(steps - (6 * steps + 9) / 10);
+        double weight = 0.0, H = 0.0;
+        for (std::size_t i = 0; i < w.particles.size(); ++i) {
+            weight += 9.81 * w.particles.mass[i];
+            H = std::max(H, w.particles.position[i].z + w.particles.radius[i] - w.walls[0]->displacement().z);
+        }
+        const Bed b{0.0, H, bottomLoad, weight};
+        const double f = b.bottomLoad / b.weight;
+        // Solve (lambda/H)(1 - exp(-H/lambda)) = f for lambda (increasing in lambda) by bisection.
+        double lo = 1e-4 * H, hi = 1e4 * H;
+        for (int k = 0; k < 200; ++k) {
+            const double mid = std::sqrt(lo * hi);
+            ((mid / H) * (1.0 - std::exp(-H / mid)) < f ? lo : hi) = mid;
+        }
+        K.push_back(D / (4.0 * muWall * lo));
+        load.push_back(b.bottomLoad);
+        c.x.push_back(H);
+        c.measured.push_back(f);
+    }
+    double mean = 0.0;
+    for (double k : K) mean += k / double(K.size());
+    const double lambda = D / (4.0 * muWall * mean);
+    for (double H : c.x) c.expected.push_back((lambda / H) * (1.0 - std::exp(-H / lambda)));
+    r.curves.push_back(c);
+    // Saturation: each added 1000 spheres add less to the bottom load than the previous ones.
+    r.checks.push_back(atLeast("Janssen, D = 10 d, mu = 0.5", "load added by 1000 -> 2000 over 2000 -> 3000",
+                               1.0, (load[1] - load[0]) / (load[2] - load[1]), "saturation, verification.md 1.7"));
+    for (std::size_t k = 0; k < K.size(); ++k)
+        // One K describes all fills: each within 20 % of the mean (the DEM tube is only 10 d wide).
+        r.checks.push_back(rel("Janssen, D = 10 d, mu = 0.5, N = " + std::to_string(1000 * (k + 1)), "fitted K",
+                               mean, K[k], 0.2, "one Janssen K for every fill height"));
+    return r;
+}
+
+Results all(bool quick)
+{
+    Results r = chungOoi1();
+    for (auto f : {chungOoi2, chungOoi3, chungOoi4, chungOoi5, chungOoi6, chungOoi7, chungOoi8, slidingToRolling,
+                   rollingResistance})
+        r.add(f());
+    r.add(energy(quick));
+    r.add(packing(quick));
+    r.add(janssen(quick));
+    return r;
+}
+
+} // namespace pellet::verification
