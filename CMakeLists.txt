@@ -34,6 +34,7 @@ add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(scenarios)
 add_subdirectory(analysis/verification)
+add_subdirectory(analysis/bench)
 
 if(PELLET_BUILD_TESTS)
   enable_testing()

@@ -351,8 +351,9 @@ void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coe
             const double dist = std::sqrt(dist2);
             const Vec3 n = d * (1.0 / dist);
             const double delta = rsum - dist;
-            // A sphere swallowed by another (or a wall) is a blown-up step, not a contact.
-            if (delta > 2.0 * std::min(ri, rj)) passedThrough.store(true, std::memory_order_relaxed);
+            // An overlap above half the smaller diameter is no contact any law resolves: the step blew up
+            // (a sphere is passing through another or through a wall).
+            if (delta > std::min(ri, rj)) passedThrough.store(true, std::memory_order_relaxed);
             // Branch lengths to the centre of the contact area: they add up to the distance,
             // which keeps the angular momentum exact.
             const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
@@ -401,7 +402,7 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
                         }
                         continue;
                     }
-                    if (delta > 2.0 * P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
+                    if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
                     // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
                     // benchmarks (angular momentum is not conserved at a wall anyway).
                     const double a = P.radius[i];
@@ -580,7 +581,7 @@ bool World::advance()
     time += settings.dt;
     ++step;
     if (!finite || mPassedThrough) {
-        mFailure = std::string(finite ? "a particle passed through another or through a wall" : "the state became non-finite") +
+        mFailure = std::string(finite ? "a particle is passing through another or through a wall (overlap above half the smaller diameter)" : "the state became non-finite") +
                    " at step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + diagnose();
         return false;
     }

@@ -68,8 +68,8 @@ public:
     void initializeFromCheckpoint(std::vector<Vec3> referencePositions, const std::vector<SavedContact>& saved,
                                   std::uint64_t neighborBuilds);
     /// Advances one time step. Returns false (and sets failure()) when the step blew up: the
-    /// state became non-finite, or a sphere passed through another or a wall (overlap above the
-    /// smaller diameter). The state is then that of the failed step; plugins do not see it.
+    /// state became non-finite, or a sphere passed through another or a wall (overlap above half
+    /// the smaller diameter). The state is then that of the failed step; plugins do not see it.
     bool advance();
 
     const std::optional<std::string>& failure() const { return mFailure; }

@@ -1,0 +1,2 @@
+add_executable(pellet-stability stability.cpp)
+target_link_libraries(pellet-stability PRIVATE pellet::engine pellet_warnings)
