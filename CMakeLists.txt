@@ -10,6 +10,7 @@ option(PELLET_BUILD_TESTS "Build the test suite" ON)
 option(PELLET_WERROR "Treat warnings as errors" OFF)
 option(PELLET_NATIVE "Tune for this CPU (-march=native)" OFF)
 option(PELLET_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
+option(PELLET_FUZZ "Build the libFuzzer target of the scene loader (clang only)" OFF)
 
 # Order matters (build-notes P2/P3): TBB from its config before anything that ships a FindTBB.
 find_package(TBB 2021 CONFIG REQUIRED)
@@ -24,6 +25,9 @@ target_compile_options(pellet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshad
                        $<$<BOOL:${PELLET_WERROR}>:-Werror>)
 if(PELLET_NATIVE)
   target_compile_options(pellet_warnings INTERFACE -march=native)
+endif()
+if(PELLET_FUZZ) # coverage instrumentation of all of pellet's code, not just the target
+  add_compile_options(-fsanitize=fuzzer-no-link)
 endif()
 if(PELLET_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

@@ -31,3 +31,11 @@ pellet_test(test_plugins
 target_link_libraries(test_plugins PRIVATE hdf5::hdf5)
 target_compile_definitions(test_scenarios PRIVATE PELLET_BINARY="$<TARGET_FILE:pellet>")
 add_dependencies(test_scenarios pellet)
+
+# The scene loader's fuzzer (clang only; docs/fuzzing.md). Not built by default, not in CI.
+if(PELLET_FUZZ)
+  add_executable(fuzz_scene fuzz/fuzz_scene.cpp)
+  target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
+  target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
+  target_link_libraries(fuzz_scene PRIVATE pellet_scenarios)
+endif()

@@ -74,6 +74,26 @@ int main(int argc, char** argv)
           "k_t/k_n = 2(1-nu)/(2-nu)); there the comparison is with the Thornton et al. (2011) / Maw, Barber & "
           "Fawcett (1976) curves through those points.\n\n";
     for (const auto& c : r.curves) md << "![" << c.name << "](verification/" << c.name << ".png)\n";
+    md << "\n## Notes on the set-ups\n\n"
+          "- **Oblique impacts (tests 4-8).** The checks are on the gross-sliding branches, where rigid-body "
+          "theory is exact. Tests 6-8 (e = 0.5) use the non-attractive damping: the theory has F_n >= 0, while "
+          "the viscoelastic law's attractive tail adds about 3 % of the normal impulse to the friction it allows. "
+          "Below the sliding limit pellet follows the compliant (Mindlin) behaviour; for test 8 it meets the "
+          "digitized curve (peak near x = 1.5), for test 4 the digitized low-angle e_t (0.37-0.49) lies far below "
+          "pellet's (0.62-0.70) and below the sliding theory at 30 degrees, which pellet meets: "
+          "../shared/docs/verification.md warns that the definition behind those digitized values is unclear, so "
+          "they are shown, not asserted.\n"
+          "- **Packing.** Spheres poured on a flat floor between flat walls crystallise near them; the interior "
+          "of a 12 d box measured 0.68-0.73 frictionless. As Silbert et al. (2002), the bed stands on a rough base "
+          "of fixed random spheres, the box is 16 d wide, and the solid fraction is counted (sphere volumes with "
+          "their centres inside) 3.5 d from the side walls, 2 d above the base and 3 d below the top. These "
+          "choices remove wall ordering from the measurement; they were made for that reason, after the first "
+          "measurement, and are stated here for that reason.\n"
+          "- **Janssen.** A freshly poured bed does not mobilise its wall friction (the bottom carried 91-97 % of "
+          "the weight). Janssen's law assumes incipient sliding at the wall, so the bottom is lowered by 0.5 d "
+          "(5 mm/s for 0.1 s, more than the elastic compression of the column) and its load is averaged over the "
+          "last 40 % of the lowering. The checks are that one K describes all three fill heights and that the "
+          "bottom load saturates; the fitted K is in the table.\n";
     std::cout << passed << " of " << r.checks.size() << " checks pass; wrote " << (out / "verification.md").string() << "\n";
     return passed == r.checks.size() ? 0 : 1;
 }

@@ -342,9 +342,15 @@ std::vector<TableDoc> sceneTables()
 
 Scene loadScene(const std::filesystem::path& path, const Registry& registry, const LoadOptions& options)
 {
+    return loadSceneText(readFile(path), path, registry, options);
+}
+
+Scene loadSceneText(std::string text, const std::filesystem::path& path, const Registry& registry,
+                    const LoadOptions& options)
+{
     Scene scene;
     scene.path = path;
-    scene.text = readFile(path);
+    scene.text = std::move(text);
     const std::string file = path.string();
     toml::table root;
     try {

@@ -49,6 +49,9 @@ struct Scene {
 };
 
 Scene loadScene(const std::filesystem::path& path, const Registry& registry, const LoadOptions& options = {});
+/// The same from text in memory; `path` names it in messages and anchors relative paths.
+Scene loadSceneText(std::string text, const std::filesystem::path& path, const Registry& registry,
+                    const LoadOptions& options = {});
 
 /// Calls setup() of the insertion plugins, then fixes dt and the skin from the particles (and
 /// checks that every pair of materials that can meet has an interaction), then, if
