@@ -34,6 +34,10 @@ if(PELLET_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+if(PELLET_BUILD_TESTS)
+  enable_testing()
+endif()
+
 add_subdirectory(engine)
 add_subdirectory(plugins)
 add_subdirectory(scenarios)
@@ -41,6 +45,5 @@ add_subdirectory(analysis/verification)
 add_subdirectory(analysis/bench)
 
 if(PELLET_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -112,7 +112,7 @@ int main(int argc, char** argv)
             for (double v : {0.1, 10.0, 100.0})
                 for (double f : {0.05, 0.2, 0.5}) cells.push_back({0.5, 0.5, E, ratio, v, f});
 
-    std::size_t autoCells = 0, autoStable = 0, outside = 0, forcedFailed = 0, gains = 0;
+    std::size_t autoCells = 0, autoStable = 0, outside = 0, forcedFailed = 0, gains = 0, frictionGains = 0;
     std::ostringstream rows;
     for (const Cell& c : cells) {
         const Outcome o = run(c);
@@ -130,6 +130,7 @@ int main(int argc, char** argv)
         }
         const bool gain = !o.failed && c.e == 1.0 && o.energyChange > 1e-6;
         gains += gain;
+        frictionGains += gain && c.mu > 0.0;
         rows << "| " << c.e << " | " << c.mu << " | " << num(c.E) << " | " << c.ratio << " | " << c.v << " | "
              << (c.dtFraction == 0 ? "auto" : num(c.dtFraction) + " t_R") << " | " << num(o.dt / o.tR) << " | "
              << num(o.tc / o.dt) << " | " << num(o.maxOverlap) << " | " << num(o.analyticOverlap) << " | "
@@ -152,15 +153,16 @@ int main(int argc, char** argv)
           "sphere at that speed passes through; pellet stops with a diagnosis, and `pellet check` prints the "
           "expected overlap beforehand). Forced dt: "
        << forcedFailed << " cells stopped with a diagnosis instead of writing NaN. Energy gains with e = 1: " << gains
-       << ". Without friction a gain is the velocity-Verlet error of a contact resolved with 20-50 steps "
-          "(below 2e-4); with friction it also comes from the tangential spring (total displacement times the "
-          "current stiffness, as LIGGGHTS), which is not conservative when the contact stiffness changes under a "
-          "loaded spring: up to a few 1e-3 of the kinetic energy at mu = 10. An incremental spring rescaled with the "
-          "contact radius (LAMMPS' mindlin/rescale) would remove it; that is open.\n\n"
+       << ", of which with friction: " << frictionGains
+       << ". Without friction a gain is the velocity-Verlet error of a contact resolved with 20-50 steps (below "
+          "2e-4). Friction creates none: the tangential spring is scaled while the contact stiffens so that its "
+          "force never grows without work (docs/contact-models.md); the spring of LIGGGHTS, total displacement "
+          "times the current stiffness, gained up to 3e-3 of the kinetic energy in these cells at mu = 10.\n\n"
        << "| e | mu | E [Pa] | size ratio | v [m/s] | dt | dt / t_R | t_c / dt | max overlap / d | Hertz estimate | "
           "KE change | status | steps/s |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n"
        << rows.str();
     std::cout << autoStable << " of " << autoCells << " automatic cells stable, " << outside << " outside the model, "
-              << forcedFailed << " forced cells stopped, " << gains << " energy gains\n";
-    return autoStable + outside == autoCells ? 0 : 1;
+              << forcedFailed << " forced cells stopped, " << gains << " energy gains (" << frictionGains
+              << " with friction)\n";
+    return autoStable + outside == autoCells && frictionGains == 0 ? 0 : 1;
 }

@@ -88,9 +88,9 @@ void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const
         if (wallHistory[w].size() != particles.size()) continue;
         auto& c = mWallContacts[w];
         c.history = std::move(wallHistory[w]);
-        // Mark contacts with history as touching, so they are cleared when they open.
+        // Mark the contacts that were touching (evaluated: a stiffness), so they are cleared when they open.
         for (std::size_t i = 0; i < c.history.size(); ++i)
-            if (c.history[i].tangential != Vec3{} || c.history[i].rolling != Vec3{})
+            if (c.history[i].stiffness > 0.0)
                 c.overlap[i] = std::numeric_limits<double>::min();
     }
     mPairs.referencePosition = std::move(referencePositions);
@@ -118,7 +118,7 @@ std::vector<SavedContact> World::savedContacts() const
             if (mPairs.overlap[p] <= 0.0) continue;
             const ParticleId a = particles.id[i], b = particles.id[mPairs.partner[p]];
             ContactHistory h = mPairs.history[p];
-            if (a > b) h = {-h.tangential, -h.rolling};
+            if (a > b) h = h.reversed();
             out.push_back({std::min(a, b), std::max(a, b), h});
         }
     }
@@ -314,7 +314,7 @@ void World::restoreHistory(const std::vector<SavedContact>& saved)
             });
             if (it == saved.end() || canonicalKey(it->idA, it->idB) != k) continue;
             const ContactHistory& h = it->history;
-            mPairs.history[p] = a < b ? h : ContactHistory{-h.tangential, -h.rolling};
+            mPairs.history[p] = a < b ? h : h.reversed();
             // Touching at the last evaluation: keep it so, for saved contacts and counts.
             mPairs.overlap[p] = std::numeric_limits<double>::min();
         }

@@ -11,7 +11,7 @@ namespace pellet {
 
 namespace {
 
-constexpr std::uint32_t kCheckpointFormat = 1;
+constexpr std::uint32_t kCheckpointFormat = 2;
 
 std::vector<std::uint16_t> widen(const std::vector<std::uint8_t>& v) { return {v.begin(), v.end()}; }
 
@@ -52,28 +52,34 @@ void writeCheckpoint(const World& w, const std::filesystem::path& path)
         const auto saved = w.savedContacts();
         std::vector<std::uint32_t> a, b;
         std::vector<Vec3> t, r;
+        std::vector<double> stiffness;
         for (const auto& c : saved) {
             a.push_back(c.idA);
             b.push_back(c.idB);
             t.push_back(c.history.tangential);
             r.push_back(c.history.rolling);
+            stiffness.push_back(c.history.stiffness);
         }
         auto c = h5::createGroup(f, "contacts");
         h5::write(c, "id_a", a);
         h5::write(c, "id_b", b);
         h5::write(c, "tangential", t);
         h5::write(c, "rolling", r);
+        h5::write(c, "stiffness", stiffness);
         auto wg = h5::createGroup(f, "wall_contacts");
         for (std::size_t k = 0; k < w.wallContacts().size(); ++k) {
             const auto& col = w.wallContacts()[k];
             std::vector<Vec3> wt(col.history.size()), wr(col.history.size());
+            std::vector<double> ws(col.history.size());
             for (std::size_t i = 0; i < col.history.size(); ++i) {
                 wt[i] = col.history[i].tangential;
                 wr[i] = col.history[i].rolling;
+                ws[i] = col.history[i].stiffness;
             }
             auto g = h5::createGroup(wg, std::to_string(k));
             h5::write(g, "tangential", wt);
             h5::write(g, "rolling", wr);
+            h5::write(g, "stiffness", ws);
             h5::attribute(g, "displacement", w.walls[k]->displacement());
         }
         H5Fflush(f, H5F_SCOPE_GLOBAL);
@@ -124,17 +130,22 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
     auto c = h5::openGroup(f, "contacts");
     const auto a = h5::read<std::uint32_t>(c, "id_a"), b = h5::read<std::uint32_t>(c, "id_b");
     const auto t = h5::readVec3(c, "tangential"), rolling = h5::readVec3(c, "rolling");
+    const auto stiffness = h5::read<double>(c, "stiffness");
+    if (b.size() != a.size() || t.size() != a.size() || rolling.size() != a.size() || stiffness.size() != a.size())
+        throw std::runtime_error(path.string() + ": contact history columns of different lengths");
     std::vector<SavedContact> saved(a.size());
-    for (std::size_t k = 0; k < a.size(); ++k) saved[k] = {a[k], b[k], {t[k], rolling[k]}};
+    for (std::size_t k = 0; k < a.size(); ++k) saved[k] = {a[k], b[k], {t[k], rolling[k], stiffness[k]}};
     auto wg = h5::openGroup(f, "wall_contacts");
     for (std::size_t k = 0; k < w.walls.size(); ++k) {
         auto g = h5::openGroup(wg, std::to_string(k));
         const auto wt = h5::readVec3(g, "tangential"), wr = h5::readVec3(g, "rolling");
-        if (wt.size() != n || wr.size() != n) throw std::runtime_error(path.string() + ": wall history size mismatch");
+        const auto ws = h5::read<double>(g, "stiffness");
+        if (wt.size() != n || wr.size() != n || ws.size() != n)
+            throw std::runtime_error(path.string() + ": wall history size mismatch");
         const auto d = h5::readVec3Attribute(g, "displacement");
         w.walls[k]->setDisplacement(d);
         auto& hist = w.wallContactHistory(k);
-        for (std::size_t i = 0; i < n; ++i) hist[i] = {wt[i], wr[i]};
+        for (std::size_t i = 0; i < n; ++i) hist[i] = {wt[i], wr[i], ws[i]};
     }
     RestoredState r;
     r.dt = h5::readAttribute<double>(s, "dt");

@@ -10,6 +10,8 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
+#include <sys/resource.h>
+
 #include <csignal>
 #include <cstdio>
 #include <fstream>
@@ -193,6 +195,27 @@ void printInfo(bool markdown)
 
 void onSignal(int) { stopRequested() = true; }
 
+/// One line per run: what the benchmark programs and the side-by-side script parse.
+int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat)
+{
+    for (int k = 0; k < repeat; ++k) {
+        const BenchResult r = benchScene(path, steps);
+        rusage u{};
+        getrusage(RUSAGE_SELF, &u);
+        const double ps = double(r.particles) * double(r.steps);
+        std::cout << std::setprecision(4) << "bench scene=" << std::filesystem::path(path).stem().string()
+                  << " N=" << r.particles << " threads=" << threads << " steps=" << r.steps
+                  << " loop_s=" << r.loopSeconds << " particle_steps_per_s=" << ps / r.loopSeconds
+                  << " contact_evals_per_s=" << r.meanTouchingPairs * double(r.steps) / r.loopSeconds;
+        for (int p = 0; p < Profile::Count; ++p)
+            std::cout << " ns_" << Profile::phaseName(p) << "=" << 1e9 * r.profile.seconds[std::size_t(p)] / ps;
+        std::cout << " ns_total=" << 1e9 * r.loopSeconds / ps << " peak_mem_MB=" << double(u.ru_maxrss) / 1024.0
+                  << " neighbor_builds=" << r.neighborBuilds << " contacts_final=" << r.finalTouchingPairs
+                  << " ke_final=" << r.finalKineticEnergy << " hash=" << hex(r.stateHash) << std::endl;
+    }
+    return 0;
+}
+
 int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet,
         const std::string& logPath, std::size_t threads)
 {
@@ -298,6 +321,13 @@ int main(int argc, char** argv)
     runCmd->add_option("--log", log, "write a machine-readable log (JSON lines) to this file");
     auto* checkCmd = app.add_subcommand("check", "validate a scene and print its derived numbers");
     checkCmd->add_option("scene", scene, "scene file (TOML)")->required();
+    std::uint64_t steps = 0;
+    int repeat = 1;
+    auto* benchCmd = app.add_subcommand("bench", "time a scene's step loop (outputs off) and print one line per run");
+    benchCmd->add_option("scene", scene, "scene file (TOML)")->required();
+    benchCmd->add_option("--threads", threads, "worker threads (default: all cores)");
+    benchCmd->add_option("--steps", steps, "steps to time (default: the scene's stages)");
+    benchCmd->add_option("--repeat", repeat, "runs, each from the initial state")->check(CLI::Range(1, 1000));
     auto* infoCmd = app.add_subcommand("info", "version and registered plugins");
     infoCmd->add_flag("--markdown", markdown, "print the TOML reference as Markdown");
 
@@ -318,6 +348,7 @@ int main(int argc, char** argv)
         if (threads == 0) threads = std::size_t(tbb::info::default_concurrency());
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         if (*checkCmd) return check(scene);
+        if (*benchCmd) return bench(scene, threads, steps, repeat);
         return run(scene, out, restart, quiet, log, threads);
     } catch (const SceneError& e) {
         std::cerr << "error: " << e.what() << std::endl;

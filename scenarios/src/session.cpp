@@ -3,6 +3,8 @@
 #include "pellet/plugins/builtin.hpp"
 #include "pellet/plugins/checkpoint.hpp"
 
+#include <chrono>
+#include <cmath>
 #include <sstream>
 
 namespace pellet {
@@ -51,6 +53,43 @@ Session runScene(const std::filesystem::path& scenePath, const RunOptions& optio
     s.outcome = runStages(*s.scene.world, s.scene.stages, options.restartFrom.has_value(), options.progress,
                           options.progressInterval);
     return s;
+}
+
+} // namespace pellet
+
+namespace pellet {
+
+BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps)
+{
+    Scene sc = loadPrepared(scenePath, {}, false);
+    World& w = *sc.world;
+    std::vector<std::unique_ptr<Plugin>> kept;
+    for (std::size_t k = 0; k < w.plugins.size(); ++k)
+        if (sc.pluginKinds[k] == PluginKind::Insertion || sc.pluginKinds[k] == PluginKind::BodyForce)
+            kept.push_back(std::move(w.plugins[k]));
+    w.plugins = std::move(kept);
+    if (steps == 0) {
+        double total = 0.0;
+        for (const auto& st : sc.stages) total += st.duration;
+        steps = std::uint64_t(std::ceil(total / w.settings.dt - 1e-6));
+    }
+    w.initialize();
+    BenchResult r;
+    r.particles = w.particles.size();
+    const std::size_t touchingBefore = w.touchingPairs();
+    w.profile = Profile{};
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t k = 0; k < steps; ++k)
+        if (!w.advance()) throw std::runtime_error(*w.failure());
+    r.loopSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.steps = steps;
+    r.profile = w.profile;
+    r.neighborBuilds = w.profile.neighborBuilds;
+    r.finalTouchingPairs = w.touchingPairs();
+    r.meanTouchingPairs = 0.5 * double(touchingBefore + r.finalTouchingPairs);
+    r.finalKineticEnergy = w.kineticEnergy();
+    r.stateHash = w.stateHash();
+    return r;
 }
 
 } // namespace pellet

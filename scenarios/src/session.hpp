@@ -28,6 +28,23 @@ struct Session {
 /// Loads and prepares a scene without running it (for `pellet check` and tests).
 Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& options, bool setupOthers);
 
+/// A timed run of a scene's particles and contacts without its outputs (`pellet bench`).
+struct BenchResult {
+    std::size_t particles = 0;
+    std::uint64_t steps = 0;
+    double loopSeconds = 0.0;        ///< the step loop only (set-up and the initial forces excluded)
+    double meanTouchingPairs = 0.0;  ///< particle-particle, mean of the first and last step
+    std::size_t finalTouchingPairs = 0;
+    double finalKineticEnergy = 0.0;
+    std::uint64_t neighborBuilds = 0;
+    Profile profile;                 ///< of the loop
+    std::uint64_t stateHash = 0;
+};
+
+/// Loads a scene, drops its output and checkpoint plugins, and times `steps` steps (0: the
+/// scene's stages' total duration).
+BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps);
+
 /// Runs a scene. Bad input throws SceneError or SetupError before the first step; a run that
 /// fails (non-finite state) returns with outcome.status == RunStatus::Failed.
 Session runScene(const std::filesystem::path& scenePath, const RunOptions& options);

@@ -73,8 +73,12 @@ struct ContactGeometry {
 
 /// What a contact remembers between steps (zero when it is made).
 struct ContactHistory {
-    Vec3 tangential; ///< accumulated tangential displacement xi [m]
-    Vec3 rolling;    ///< accumulated relative rolling rotation [rad]
+    Vec3 tangential;   ///< accumulated tangential displacement xi [m]
+    Vec3 rolling;      ///< accumulated relative rolling rotation [rad]
+    double stiffness = 0.0; ///< tangential stiffness of the last step [N/m] (0: a new contact)
+
+    /// The same contact seen from its other member: the vectors change sign.
+    ContactHistory reversed() const { return {-tangential, -rolling, stiffness}; }
 };
 
 struct ContactForce {
@@ -122,7 +126,13 @@ inline ContactForce evaluateContact(const ContactModel& model, const PairCoeffic
     // mu |F_n| slides, is scaled back to the limit and has no dashpot; below it the dashpot is
     // added, and the sum is capped as well, so friction never exceeds mu |F_n|
     // (docs/contact-models.md).
-    h.tangential = rotateOntoPlane(h.tangential, n) + vt * dt;
+    // While the contact stiffens, the spring's displacement is scaled so that its force does not
+    // grow without work (kt xi with a growing kt would create energy at grazing impacts); while
+    // it softens, the force falls with kt (dissipative), as Mindlin's unloading.
+    Vec3 xi = rotateOntoPlane(h.tangential, n);
+    if (h.stiffness > 0.0 && kt > h.stiffness) xi *= h.stiffness / kt;
+    h.stiffness = kt;
+    h.tangential = xi + vt * dt;
     Vec3 ft = -kt * h.tangential;
     const double ftMax = c.friction * std::abs(fn);
     const double spring2 = norm2(ft);
