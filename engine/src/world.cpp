@@ -90,8 +90,7 @@ void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const
         c.history = std::move(wallHistory[w]);
         // Mark the contacts that were touching (evaluated: a stiffness), so they are cleared when they open.
         for (std::size_t i = 0; i < c.history.size(); ++i)
-            if (c.history[i].stiffness > 0.0)
-                c.overlap[i] = std::numeric_limits<double>::min();
+            if (c.history[i].stiffness > 0.0) c.overlap[i] = std::numeric_limits<double>::min();
     }
     mPairs.referencePosition = std::move(referencePositions);
     buildPairList();
@@ -293,6 +292,14 @@ void World::buildPairList()
     std::vector<std::uint32_t> fill(L.revOffset.begin(), L.revOffset.end() - 1);
     for (std::size_t p = 0; p < np; ++p) L.revPair[fill[L.partner[p]]++] = std::uint32_t(p);
 
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        auto& c = mWallContacts[w];
+        c.candidates.clear();
+        for (std::uint32_t i = 0; i < n; ++i)
+            if (walls[w]->near(x[i], r[i] + skin)) c.candidates.push_back(i);
+        c.displacementAtBuild = walls[w]->displacement();
+    }
+
     L.history.assign(np, {});
     L.force.assign(np, {});
     L.torqueFirst.assign(np, {});
@@ -384,63 +391,67 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
                                  std::vector<WallContactColumn>& cols, const CoefficientTable& coeff,
                                  const ContactModel& model, double dt, std::atomic<bool>& passedThrough)
 {
-    const std::size_t nw = walls.size();
-    using Loads = std::vector<WallLoad>;
-    return tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<std::size_t>(0, P.size(), kGrain), Loads(nw),
-        [&](const tbb::blocked_range<std::size_t>& range, Loads loads) {
-            for (std::size_t i = range.begin(); i != range.end(); ++i) {
-                for (std::size_t w = 0; w < nw; ++w) {
-                    WallContactColumn& c = cols[w];
-                    double delta;
-                    Vec3 n;
-                    if (!walls[w]->touch(P.position[i], P.radius[i], delta, n)) {
-                        if (c.overlap[i] != 0.0) { // the contact just opened
-                            c.history[i] = {};
-                            c.force[i] = {};
-                            c.overlap[i] = c.normalForce[i] = 0.0;
+    // Wall by wall, over the particles that may touch it; each particle still receives its wall
+    // forces in wall order, so the sums do not depend on the lists.
+    std::vector<WallLoad> loads(walls.size());
+    for (std::size_t w = 0; w < walls.size(); ++w) {
+        WallContactColumn& c = cols[w];
+        const bool listed = walls[w]->displacement() == c.displacementAtBuild;
+        const std::size_t count = listed ? c.candidates.size() : P.size();
+        loads[w] = tbb::parallel_deterministic_reduce(
+            tbb::blocked_range<std::size_t>(0, count, kGrain), WallLoad{},
+            [&](const tbb::blocked_range<std::size_t>& range, WallLoad l) {
+                for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                    const std::size_t i = listed ? c.candidates[k] : k;
+                    {
+                        double delta;
+                        Vec3 n;
+                        if (!walls[w]->touch(P.position[i], P.radius[i], delta, n)) {
+                            if (c.overlap[i] != 0.0) { // the contact just opened
+                                c.history[i] = {};
+                                c.force[i] = {};
+                                c.overlap[i] = c.normalForce[i] = 0.0;
+                            }
+                            continue;
                         }
-                        continue;
+                        if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
+                        // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
+                        // benchmarks (angular momentum is not conserved at a wall anyway).
+                        const double a = P.radius[i];
+                        ContactGeometry g;
+                        g.overlap = delta;
+                        g.normal = n;
+                        g.vRel = P.velocity[i] - walls[w]->velocity() - cross(a * P.omega[i], n);
+                        g.omegaRel = P.omega[i];
+                        g.rEff = P.radius[i];
+                        g.mEff = P.mass[i];
+                        g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
+                        const ContactForce f = evaluateContact<N, D, R>(
+                            model, coeff(P.material[i], walls[w]->material()), g, c.history[i], dt);
+                        P.force[i] += f.force;
+                        P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
+                        c.force[i] = f.force;
+                        c.overlap[i] = delta;
+                        c.normalForce[i] = f.normalForce;
+                        c.normal[i] = n;
+                        const Vec3 fnVec = f.normalForce * n;
+                        l.normal -= fnVec;
+                        l.tangential -= f.force - fnVec;
+                        l.normalMagnitude += f.normalForce;
+                        ++l.contacts;
                     }
-                    if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
-                    // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
-                    // benchmarks (angular momentum is not conserved at a wall anyway).
-                    const double a = P.radius[i];
-                    ContactGeometry g;
-                    g.overlap = delta;
-                    g.normal = n;
-                    g.vRel = P.velocity[i] - walls[w]->velocity() - cross(a * P.omega[i], n);
-                    g.omegaRel = P.omega[i];
-                    g.rEff = P.radius[i];
-                    g.mEff = P.mass[i];
-                    g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
-                    const ContactForce f = evaluateContact<N, D, R>(model, coeff(P.material[i], walls[w]->material()),
-                                                                    g, c.history[i], dt);
-                    P.force[i] += f.force;
-                    P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
-                    c.force[i] = f.force;
-                    c.overlap[i] = delta;
-                    c.normalForce[i] = f.normalForce;
-                    c.normal[i] = n;
-                    WallLoad& l = loads[w];
-                    const Vec3 fnVec = f.normalForce * n;
-                    l.normal -= fnVec;
-                    l.tangential -= f.force - fnVec;
-                    l.normalMagnitude += f.normalForce;
-                    ++l.contacts;
                 }
-            }
-            return loads;
-        },
-        [](Loads a, const Loads& b) {
-            for (std::size_t w = 0; w < a.size(); ++w) {
-                a[w].normal += b[w].normal;
-                a[w].tangential += b[w].tangential;
-                a[w].normalMagnitude += b[w].normalMagnitude;
-                a[w].contacts += b[w].contacts;
-            }
-            return a;
-        });
+                return l;
+            },
+            [](WallLoad a, const WallLoad& b) {
+                a.normal += b.normal;
+                a.tangential += b.tangential;
+                a.normalMagnitude += b.normalMagnitude;
+                a.contacts += b.contacts;
+                return a;
+            });
+    }
+    return loads;
 }
 
 /// Calls f.template operator()<N, D, R>() with the model's parts as compile-time values.
@@ -503,8 +514,8 @@ void World::computeForces()
     t0 = Clock::now();
     if (!walls.empty()) {
         dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
-            mWallLoads = wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt,
-                                              mPassedThrough);
+            mWallLoads =
+                wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt, mPassedThrough);
         });
     }
     profile.seconds[Profile::Walls] += secondsSince(t0);
@@ -581,7 +592,9 @@ bool World::advance()
     time += settings.dt;
     ++step;
     if (!finite || mPassedThrough) {
-        mFailure = std::string(finite ? "a particle is passing through another or through a wall (overlap above half the smaller diameter)" : "the state became non-finite") +
+        mFailure = std::string(finite ? "a particle is passing through another or through a wall (overlap above half "
+                                        "the smaller diameter)"
+                                      : "the state became non-finite") +
                    " at step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + diagnose();
         return false;
     }

@@ -73,8 +73,8 @@ struct ContactGeometry {
 
 /// What a contact remembers between steps (zero when it is made).
 struct ContactHistory {
-    Vec3 tangential;   ///< accumulated tangential displacement xi [m]
-    Vec3 rolling;      ///< accumulated relative rolling rotation [rad]
+    Vec3 tangential;        ///< accumulated tangential displacement xi [m]
+    Vec3 rolling;           ///< accumulated relative rolling rotation [rad]
     double stiffness = 0.0; ///< tangential stiffness of the last step [N/m] (0: a new contact)
 
     /// The same contact seen from its other member: the vectors change sign.

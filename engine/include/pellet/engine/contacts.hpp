@@ -56,6 +56,10 @@ struct WallContactColumn {
     std::vector<double> overlap;     ///< <= 0 when not touching
     std::vector<double> normalForce; ///< signed F_n [N]
     std::vector<Vec3> normal;        ///< unit normal from the wall to the particle
+    /// Particles that may touch the wall before the next list build (within r + skin of it at the
+    /// build), and the wall's displacement then: a wall that has moved since is checked against all.
+    std::vector<std::uint32_t> candidates;
+    Vec3 displacementAtBuild;
 
     void resize(std::size_t n);
     void permute(std::span<const std::uint32_t> newToOld);

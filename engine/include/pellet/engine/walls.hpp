@@ -21,6 +21,9 @@ public:
     /// overlap and normal the unit vector from the wall towards x.
     virtual bool touch(const Vec3& x, double r, double& delta, Vec3& normal) const = 0;
     virtual std::string describe() const = 0;
+    /// True when a centre at x is within `reach` of the surface (conservative: may say true
+    /// for points a little farther); used to keep the list of particles that may touch.
+    virtual bool near(const Vec3& x, double reach) const = 0;
     std::uint16_t material() const { return mMaterial; }
 
     /// Walls translate rigidly (a stage can move one): velocity [m/s] and displacement [m]
@@ -48,6 +51,7 @@ public:
         return delta > 0.0;
     }
     std::string describe() const override;
+    bool near(const Vec3& x, double reach) const override { return dot(x - mPoint - displacement(), mNormal) < reach; }
     const Vec3& point() const { return mPoint; }
     const Vec3& normal() const { return mNormal; }
 
@@ -78,6 +82,14 @@ public:
         return true;
     }
     std::string describe() const override;
+    bool near(const Vec3& x, double reach) const override
+    {
+        const Vec3 rel = x - mAxisPoint - displacement();
+        const double s = dot(rel, mAxis);
+        if (s < mSMin - reach || s > mSMax + reach) return false;
+        const double rho = norm(rel - s * mAxis);
+        return rho > mRadius - reach;
+    }
     const Vec3& axisPoint() const { return mAxisPoint; }
     const Vec3& axis() const { return mAxis; }
     double radius() const { return mRadius; }
