@@ -200,8 +200,9 @@ Results chungOoi3()
                     c.measured.push_back(measured);
                     c.expected.push_back(e);
                 }
-                // The polynomial of the non-attractive law is poor near e = 1 (0.98 -> 0.972).
-                if (damping == NormalDamping::NonAttractive && e > 0.9) continue;
+                // The polynomial of the non-attractive law is poor between 0.9 and 1 (0.98 -> 0.972);
+                // at e = 1 it has no damping and is exact.
+                if (damping == NormalDamping::NonAttractive && e > 0.9 && e < 1.0) continue;
                 r.checks.push_back(abs("Chung & Ooi 3, " + name + ", v = " + std::to_string(v).substr(0, 4) + " m/s",
                                        "restitution for e = " + std::to_string(e).substr(0, 3), e, measured, 1e-3,
                                        "requested value; verification.md 1.2"));
