@@ -39,7 +39,7 @@ liggghts_cmd() { # scene procs -> prints the loop time in seconds
 pellet_scene() {
   case $1 in
     box50k) echo scenarios/cases/box_bed.toml ;;
-    box200k) echo scenarios/cases/bench/box_200k.toml ;;
+    box200k) echo analysis/bench/scenes/box_200k.toml ;;
     pipe5e6) echo scenarios/cases/bench/pipe_E5e6.toml ;;
     pipe5e8) echo scenarios/cases/bench/pipe_E5e8.toml ;;
   esac

@@ -41,12 +41,22 @@ void build(World& w, const Cell& c)
     const double rBig = kRadius, rSmall = kRadius / c.ratio;
     // Two impacts far apart: a spinning sphere hits one `ratio` times smaller off-centre (0.3 r
     // from its axis) in free space; another small sphere hits a wall at 45 degrees with spin.
-    w.particles.add({{-rBig - rSmall - 0.05 * rSmall, 0.3 * rSmall, 0}, {c.v, 0, 0}, {0, 0, 0.2 * c.v / rBig}, rBig,
-                     kDensity, 0, kFlagNone});
+    w.particles.add({{-rBig - rSmall - 0.05 * rSmall, 0.3 * rSmall, 0},
+                     {c.v, 0, 0},
+                     {0, 0, 0.2 * c.v / rBig},
+                     rBig,
+                     kDensity,
+                     0,
+                     kFlagNone});
     w.particles.add({{0, 0, 0}, {}, {}, rSmall, kDensity, 0, kFlagNone});
     const double far = -100.0 * rBig; // the plane is infinite: everything else lies above it
-    w.particles.add({{0, 0, far + 1.05 * rSmall}, {c.v * std::sqrt(0.5), 0, -c.v * std::sqrt(0.5)}, {0, c.v / rSmall, 0},
-                     rSmall, kDensity, 0, kFlagNone});
+    w.particles.add({{0, 0, far + 1.05 * rSmall},
+                     {c.v * std::sqrt(0.5), 0, -c.v * std::sqrt(0.5)},
+                     {0, c.v / rSmall, 0},
+                     rSmall,
+                     kDensity,
+                     0,
+                     kFlagNone});
     w.walls.push_back(std::make_unique<PlaneWall>(Vec3{0, 0, far}, Vec3{0, 0, 1}, 0));
 }
 
@@ -118,13 +128,18 @@ int main(int argc, char** argv)
         const Outcome o = run(c);
         const bool beyondModel = o.analyticOverlap > 0.5; // Hertz itself: overlap above d_min / 2
         std::string status;
-        if (!o.failed) status = "stable";
-        else if (beyondModel) status = "outside the contact model (Hertz overlap > d/2)";
-        else status = "**stopped**: " + o.message.substr(0, o.message.find(':'));
+        if (!o.failed)
+            status = "stable";
+        else if (beyondModel)
+            status = "outside the contact model (Hertz overlap > d/2)";
+        else
+            status = "**stopped**: " + o.message.substr(0, o.message.find(':'));
         if (c.dtFraction == 0) {
             ++autoCells;
-            if (!o.failed) ++autoStable;
-            else if (beyondModel) ++outside;
+            if (!o.failed)
+                ++autoStable;
+            else if (beyondModel)
+                ++outside;
         } else if (o.failed) {
             ++forcedFailed;
         }

@@ -16,10 +16,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = std::numbers::pi;
 const std::string kChungOoi = "Chung & Ooi (2011); verification.md 1.3";
 
-Scene load(const std::string& name)
-{
-    return loadPrepared(gSource / "scenarios/cases/verification" / name, {}, false);
-}
+Scene load(const std::string& name) { return loadPrepared(gSource / "scenarios/cases/verification" / name, {}, false); }
 
 Check rel(std::string bench, std::string what, double expected, double measured, double tol, std::string source)
 {
@@ -129,11 +126,15 @@ Results elasticImpact(const std::string& scene, const std::string& bench, bool w
     const Hertz exact = hertz(pair, speed);
     const Impact got = runImpact(*s.world, 100000);
     Results r;
-    r.checks.push_back(rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol, "Hertz, verification.md 1.1"));
-    r.checks.push_back(rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol, "Hertz, verification.md 1.1"));
-    r.checks.push_back(rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol, "Hertz, verification.md 1.1"));
+    r.checks.push_back(
+        rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol, "Hertz, verification.md 1.1"));
+    r.checks.push_back(
+        rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol, "Hertz, verification.md 1.1"));
+    r.checks.push_back(
+        rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol, "Hertz, verification.md 1.1"));
     r.checks.push_back(rel(bench, "F_max [N] (published)", published.force, got.maxForce, kHertzTol, kChungOoi));
-    r.checks.push_back(rel(bench, "delta_max [m] (published)", published.overlap, got.maxOverlap, kHertzTol, kChungOoi));
+    r.checks.push_back(
+        rel(bench, "delta_max [m] (published)", published.overlap, got.maxOverlap, kHertzTol, kChungOoi));
     r.checks.push_back(rel(bench, "t_c [s] (published)", published.duration, got.duration, kHertzTol, kChungOoi));
     const double vAfter = wall ? got.v[0].x : got.v[0].x - got.v[1].x;
     // Elastic: the rebound speed equals the impact speed (energy is conserved).
@@ -147,9 +148,12 @@ bool Check::passed() const { return std::isfinite(measured) && error() <= tolera
 double Check::error() const
 {
     switch (kind) {
-    case Relative: return std::abs(measured / expected - 1.0);
-    case Absolute: return std::abs(measured - expected);
-    case AtLeast: return std::max(0.0, expected - measured);
+    case Relative:
+        return std::abs(measured / expected - 1.0);
+    case Absolute:
+        return std::abs(measured - expected);
+    case AtLeast:
+        return std::max(0.0, expected - measured);
     }
     return kNaN;
 }
@@ -164,15 +168,19 @@ void setSourceDir(const std::filesystem::path& dir) { gSource = dir; }
 
 Results chungOoi1()
 {
-    Results r = elasticImpact("chung_ooi_1_glass.toml", "Chung & Ooi 1, glass spheres", false, 20.0, {274.1e-6, 10.70e3, 40.3e-6});
-    r.add(elasticImpact("chung_ooi_1_limestone.toml", "Chung & Ooi 1, limestone spheres", false, 20.0, {368.3e-6, 7.11e3, 54.2e-6}));
+    Results r = elasticImpact("chung_ooi_1_glass.toml", "Chung & Ooi 1, glass spheres", false, 20.0,
+                              {274.1e-6, 10.70e3, 40.3e-6});
+    r.add(elasticImpact("chung_ooi_1_limestone.toml", "Chung & Ooi 1, limestone spheres", false, 20.0,
+                        {368.3e-6, 7.11e3, 54.2e-6}));
     return r;
 }
 
 Results chungOoi2()
 {
-    Results r = elasticImpact("chung_ooi_2_aluminium.toml", "Chung & Ooi 2, Al sphere on rigid wall", true, 0.2, {49.7e-6, 11.37e3, 0.732e-3});
-    r.add(elasticImpact("chung_ooi_2_magnesium.toml", "Chung & Ooi 2, Mg sphere on rigid wall", true, 0.2, {52.1e-6, 7.23e3, 0.767e-3}));
+    Results r = elasticImpact("chung_ooi_2_aluminium.toml", "Chung & Ooi 2, Al sphere on rigid wall", true, 0.2,
+                              {49.7e-6, 11.37e3, 0.732e-3});
+    r.add(elasticImpact("chung_ooi_2_magnesium.toml", "Chung & Ooi 2, Mg sphere on rigid wall", true, 0.2,
+                        {52.1e-6, 7.23e3, 0.767e-3}));
     return r;
 }
 
@@ -268,8 +276,10 @@ Results chungOoi5()
         spin.expected.push_back(sliding ? 5.0 : kNaN);
         if (!sliding) continue;
         const std::string b = "Chung & Ooi 5, psi = " + std::to_string(int(psi));
-        r.checks.push_back(rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01, "rigid-body sliding, verification.md 1.3"));
-        r.checks.push_back(rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01, "rigid-body sliding, verification.md 1.3"));
+        r.checks.push_back(
+            rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01, "rigid-body sliding, verification.md 1.3"));
+        r.checks.push_back(
+            rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01, "rigid-body sliding, verification.md 1.3"));
     }
     r.curves.push_back(recoil);
     r.curves.push_back(spin);
@@ -315,7 +325,8 @@ Results chungOoi7()
         const Impact got = runImpact(*s.world, 400000);
         const std::string b = "Chung & Ooi 7, omega = " + std::to_string(w0).substr(0, 4) + " rad/s";
         // No slip at the contact: spins unchanged and no tangential velocity, to round-off.
-        r.checks.push_back(rel(b, "omega'", w0, got.omega[0].z, 1e-9, "equal contact-point velocities, verification.md 1.3"));
+        r.checks.push_back(
+            rel(b, "omega'", w0, got.omega[0].z, 1e-9, "equal contact-point velocities, verification.md 1.3"));
         r.checks.push_back(abs(b, "V_t' [m/s]", 0.0, got.v[0].y, 1e-12, "equal contact-point velocities"));
         r.checks.push_back(abs(b, "normal restitution", 0.5, (got.v[0].x - got.v[1].x) / 0.4, 1e-3, "requested e"));
     }
@@ -346,8 +357,10 @@ Results slidingToRolling()
             const double slip = w.particles.velocity[0].x - R * w.particles.omega[0].y;
             if (rolledAt < 0 && slip < 1e-3 * v0) rolledAt = w.time;
         }
-        const std::string b = "sliding to rolling, dt = " + std::to_string(dt).substr(0, 7) + " s, nu = " + std::to_string(nu).substr(0, 4);
-        r.checks.push_back(rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01, "verification.md 1.6"));
+        const std::string b = "sliding to rolling, dt = " + std::to_string(dt).substr(0, 7) +
+                              " s, nu = " + std::to_string(nu).substr(0, 4);
+        r.checks.push_back(
+            rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01, "verification.md 1.6"));
         r.checks.push_back(rel(b, "t_roll [s]", tRoll, rolledAt, 0.01, "verification.md 1.6"));
     }
     return r;
@@ -368,8 +381,8 @@ Results rollingResistance()
             if (!w.advance()) throw std::runtime_error(*w.failure());
         r.checks.push_back(rel("constant-torque rolling resistance", "stop distance [m]", distance,
                                w.particles.position[0].x - x0, 0.01, "rigid body: s = v0^2 / (2 (5/7) mu_r g)"));
-        r.checks.push_back(abs("constant-torque rolling resistance", "speed at rest [m/s]", 0.0, w.particles.velocity[0].x,
-                               1e-5, "at rest after t_stop, no creep or chatter"));
+        r.checks.push_back(abs("constant-torque rolling resistance", "speed at rest [m/s]", 0.0,
+                               w.particles.velocity[0].x, 1e-5, "at rest after t_stop, no creep or chatter"));
     }
     for (std::string which : {"hold", "roll"}) {
         Scene s = load("rolling_incline_" + which + ".toml");
@@ -380,11 +393,11 @@ Results rollingResistance()
             if (!w.advance()) throw std::runtime_error(*w.failure());
         const double moved = w.particles.position[0].x - x0;
         if (which == "hold") // the spring's elastic give only: well below a radius
-            r.checks.push_back(abs("spring-dashpot rolling, incline below its angle", "displacement / R after 0.5 s", 0.0,
-                                   moved / R, 0.01, "static: tan(theta) < mu_r"));
+            r.checks.push_back(abs("spring-dashpot rolling, incline below its angle", "displacement / R after 0.5 s",
+                                   0.0, moved / R, 0.01, "static: tan(theta) < mu_r"));
         else // rolls on at nearly (5/7) g (sin - mu_r cos) t^2 / 2: several radii in 0.5 s
-            r.checks.push_back(atLeast("spring-dashpot rolling, incline above its angle", "displacement / R after 0.5 s",
-                                       1.0, moved / R, "rolls: tan(theta) > mu_r"));
+            r.checks.push_back(atLeast("spring-dashpot rolling, incline above its angle",
+                                       "displacement / R after 0.5 s", 1.0, moved / R, "rolls: tan(theta) > mu_r"));
     }
     return r;
 }
@@ -480,7 +493,8 @@ Results energy(bool quick)
         const double gain = energyDrift(*s.world, steps / 2, true);
         // Friction only dissipates: no gain beyond the integrator's own error of the elastic gas.
         r.checks.push_back(abs("gas with friction 0.5 and e = 1", "max (KE + U_n)/E0 - 1, gain only", 0.0,
-                               std::max(gain, 0.0), std::max(elasticDrift, 1e-12), "no energy gain at grazing impacts"));
+                               std::max(gain, 0.0), std::max(elasticDrift, 1e-12),
+                               "no energy gain at grazing impacts"));
     }
     {
         Scene s = load("momentum_cloud.toml");
@@ -502,8 +516,8 @@ Results energy(bool quick)
                                norm(w.momentum() - p0) / pScale, 1e-12, "momentum conservation"));
         r.checks.push_back(abs("300 colliding spheres, friction, rolling, no walls", "|L - L0| / sum m|x||v|", 0.0,
                                norm(w.angularMomentum() - l0) / lScale, 1e-12, "angular momentum conservation"));
-        r.checks.push_back(atLeast("300 colliding spheres, friction, rolling, no walls", "contact-steps (it did collide)",
-                                   1000.0, double(contacts), "precondition"));
+        r.checks.push_back(atLeast("300 colliding spheres, friction, rolling, no walls",
+                                   "contact-steps (it did collide)", 1000.0, double(contacts), "precondition"));
     }
     return r;
 }
@@ -512,16 +526,17 @@ Results packing(bool quick)
 {
     Results r;
     if (quick) return r;
-    const std::string source = "Silbert et al., Phys. Rev. E 65, 031304 (2002): random packings of monodisperse spheres "
-                               "poured under gravity";
+    const std::string source =
+        "Silbert et al., Phys. Rev. E 65, 031304 (2002): random packings of monodisperse spheres "
+        "poured under gravity";
     const Bed frictionless = settle("packing_frictionless.toml", 3.5, true);
     // About 0.64 (random close packing) without friction: 0.62-0.66 accepted.
-    r.checks.push_back(abs("poured bed, 3500 spheres on a rough base, mu = 0", "interior solid fraction", 0.64, frictionless.solidFraction,
-                           0.02, source));
+    r.checks.push_back(abs("poured bed, 3500 spheres on a rough base, mu = 0", "interior solid fraction", 0.64,
+                           frictionless.solidFraction, 0.02, source));
     const Bed friction = settle("packing_friction.toml", 3.5, true);
     // 0.55-0.60 with mu = 0.5.
-    r.checks.push_back(abs("poured bed, 3500 spheres on a rough base, mu = 0.5", "interior solid fraction", 0.575, friction.solidFraction,
-                           0.025, source));
+    r.checks.push_back(abs("poured bed, 3500 spheres on a rough base, mu = 0.5", "interior solid fraction", 0.575,
+                           friction.solidFraction, 0.025, source));
     return r;
 }
 
@@ -535,7 +550,8 @@ Results janssen(bool quick)
     for (int n : {1000, 2000, 3000}) {
         // Settle (first stage), then lower the bottom (second stage) and average its load over the
         // last 40 % of the lowering, when the bed slides steadily along the whole wall.
-        Scene sc = loadPrepared(gSource / "scenarios/cases/verification" / ("janssen_" + std::to_string(n) + ".toml"), {}, true);
+        Scene sc = loadPrepared(gSource / "scenarios/cases/verification" / ("janssen_" + std::to_string(n) + ".toml"),
+                                {}, true);
         World& w = *sc.world;
         const std::vector<Stage> settleOnly(sc.stages.begin(), sc.stages.begin() + 1);
         if (runStages(w, settleOnly, false, {}).status != RunStatus::Completed) throw std::runtime_error(*w.failure());
@@ -572,12 +588,12 @@ Results janssen(bool quick)
     for (double H : c.x) c.expected.push_back((lambda / H) * (1.0 - std::exp(-H / lambda)));
     r.curves.push_back(c);
     // Saturation: each added 1000 spheres add less to the bottom load than the previous ones.
-    r.checks.push_back(atLeast("Janssen, D = 10 d, mu = 0.5", "load added by 1000 -> 2000 over 2000 -> 3000",
-                               1.0, (load[1] - load[0]) / (load[2] - load[1]), "saturation, verification.md 1.7"));
+    r.checks.push_back(atLeast("Janssen, D = 10 d, mu = 0.5", "load added by 1000 -> 2000 over 2000 -> 3000", 1.0,
+                               (load[1] - load[0]) / (load[2] - load[1]), "saturation, verification.md 1.7"));
     for (std::size_t k = 0; k < K.size(); ++k)
         // One K describes all fills: each within 20 % of the mean (the DEM tube is only 10 d wide).
-        r.checks.push_back(rel("Janssen, D = 10 d, mu = 0.5, N = " + std::to_string(1000 * (k + 1)), "fitted K",
-                               mean, K[k], 0.2, "one Janssen K for every fill height"));
+        r.checks.push_back(rel("Janssen, D = 10 d, mu = 0.5, N = " + std::to_string(1000 * (k + 1)), "fitted K", mean,
+                               K[k], 0.2, "one Janssen K for every fill height"));
     return r;
 }
 

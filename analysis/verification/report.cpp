@@ -28,8 +28,8 @@ void writeCurves(const std::filesystem::path& dir, const std::vector<Curve>& cur
         std::ofstream o(dir / (c.name + ".csv"));
         o << "# " << c.xLabel << " | " << c.yLabel << "\nx,measured,expected\n" << std::setprecision(10);
         for (std::size_t k = 0; k < c.x.size(); ++k)
-            o << c.x[k] << "," << c.measured[k] << "," << (std::isnan(c.expected[k]) ? std::string("") : fmt(c.expected[k]))
-              << "\n";
+            o << c.x[k] << "," << c.measured[k] << ","
+              << (std::isnan(c.expected[k]) ? std::string("") : fmt(c.expected[k])) << "\n";
     }
 }
 
@@ -40,8 +40,10 @@ int main(int argc, char** argv)
     bool quick = false;
     std::filesystem::path out;
     for (int k = 1; k < argc; ++k) {
-        if (std::strcmp(argv[k], "--quick") == 0) quick = true;
-        else out = argv[k];
+        if (std::strcmp(argv[k], "--quick") == 0)
+            quick = true;
+        else
+            out = argv[k];
     }
     if (out.empty()) {
         std::cerr << "usage: pellet-verify [--quick] OUT_DIR\n";
@@ -64,9 +66,9 @@ int main(int argc, char** argv)
           "|---|---|---|---|---|---|---|---|\n";
     for (const auto& c : r.checks) {
         const char* kind = c.kind == Check::Relative ? " (rel.)" : c.kind == Check::Absolute ? " (abs.)" : "";
-        md << "| " << c.benchmark << " | " << c.quantity << " | " << (c.kind == Check::AtLeast ? ">= " : "") << fmt(c.expected)
-           << " | " << fmt(c.measured) << " | " << fmt(c.error()) << " | " << fmt(c.tolerance) << kind << " | "
-           << (c.passed() ? "yes" : "**no**") << " | " << c.source << " |\n";
+        md << "| " << c.benchmark << " | " << c.quantity << " | " << (c.kind == Check::AtLeast ? ">= " : "")
+           << fmt(c.expected) << " | " << fmt(c.measured) << " | " << fmt(c.error()) << " | " << fmt(c.tolerance)
+           << kind << " | " << (c.passed() ? "yes" : "**no**") << " | " << c.source << " |\n";
     }
     md << "\n## Curves\n\nMeasured (points) against rigid-body theory where it applies (lines) and, for tests 4 and 8, "
           "values digitized from the published curves as quoted in ../shared/docs/verification.md 1.3 (crosses). "
@@ -94,6 +96,7 @@ int main(int argc, char** argv)
           "(5 mm/s for 0.1 s, more than the elastic compression of the column) and its load is averaged over the "
           "last 40 % of the lowering. The checks are that one K describes all three fill heights and that the "
           "bottom load saturates; the fitted K is in the table.\n";
-    std::cout << passed << " of " << r.checks.size() << " checks pass; wrote " << (out / "verification.md").string() << "\n";
+    std::cout << passed << " of " << r.checks.size() << " checks pass; wrote " << (out / "verification.md").string()
+              << "\n";
     return passed == r.checks.size() ? 0 : 1;
 }

@@ -78,7 +78,8 @@ void printScales(std::ostream& o, const Scene& sc)
       << "  stability limit    " << stableTimeStepLimit(s) << " s\n"
       << "  skin               " << w.settings.skin << " m\n";
     if (s.maxOverlapRatio > 0.1)
-        std::cerr << "warning: at " << sc.policy.impactSpeed << " m/s the expected overlap is " << 100 * s.maxOverlapRatio
+        std::cerr << "warning: at " << sc.policy.impactSpeed << " m/s the expected overlap is "
+                  << 100 * s.maxOverlapRatio
                   << " % of the diameter: the contact law is outside its range (above 50 % a run stops); stiffen "
                      "the material or check [time] impact_speed\n";
 }

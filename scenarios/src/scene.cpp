@@ -88,8 +88,9 @@ std::vector<ParamSpec> stageParams()
                                     kInf, true)),
             realParam("min_duration", "s", "the kinetic-energy condition is not checked before this", 0.0, 0.0),
             intParam("check_interval", "steps between checks of the condition", 100, 1, 1e9),
-            intParam("moving_wall", "index (from 0, in the order of the [[wall]] tables) of a wall that translates "
-                                    "during this stage; -1: none",
+            intParam("moving_wall",
+                     "index (from 0, in the order of the [[wall]] tables) of a wall that translates "
+                     "during this stage; -1: none",
                      -1, -1, 1e6),
             vectorParam("wall_velocity", "m/s", "velocity of the moving wall during this stage", Vec3{})};
 }

@@ -32,12 +32,12 @@ Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& opt
 struct BenchResult {
     std::size_t particles = 0;
     std::uint64_t steps = 0;
-    double loopSeconds = 0.0;        ///< the step loop only (set-up and the initial forces excluded)
-    double meanTouchingPairs = 0.0;  ///< particle-particle, mean of the first and last step
+    double loopSeconds = 0.0;       ///< the step loop only (set-up and the initial forces excluded)
+    double meanTouchingPairs = 0.0; ///< particle-particle, mean of the first and last step
     std::size_t finalTouchingPairs = 0;
     double finalKineticEnergy = 0.0;
     std::uint64_t neighborBuilds = 0;
-    Profile profile;                 ///< of the loop
+    Profile profile; ///< of the loop
     std::uint64_t stateHash = 0;
 };
 

@@ -65,13 +65,7 @@ void randomGas(World& w, std::size_t n, double ratio, std::uint32_t seed)
             for (std::size_t j = 0; j < w.particles.size() && free; ++j)
                 free = norm(x - w.particles.position[j]) > r + w.particles.radius[j];
         }
-        w.particles.add({x,
-                         {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5},
-                         {},
-                         r,
-                         2500,
-                         0,
-                         kFlagNone});
+        w.particles.add({x, {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}, {}, r, 2500, 0, kFlagNone});
     }
 }
 

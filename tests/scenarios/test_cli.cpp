@@ -98,12 +98,13 @@ TEST(Cli, ABlownUpRunStopsWithADiagnosisAndKeepsItsLastCheckpoint)
 {
     pellet::test::TempDir dir("cli-blowup");
     const auto out = dir.path / "b.h5";
-    const Result r = shell("run " + (pellet::test::sourceDir() / "tests/data/scenes/blowup.toml").string() + " --quiet --out " + out.string());
+    const Result r = shell("run " + (pellet::test::sourceDir() / "tests/data/scenes/blowup.toml").string() +
+                           " --quiet --out " + out.string());
     EXPECT_EQ(r.code, 3) << r.out;
     EXPECT_NE(r.out.find("passing through"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("particles 0 and 1"), std::string::npos) << r.out; // which contact
     EXPECT_NE(r.out.find("suggested dt"), std::string::npos) << r.out;
-    EXPECT_FALSE(std::filesystem::exists(out));                        // nothing looks complete
+    EXPECT_FALSE(std::filesystem::exists(out)); // nothing looks complete
     EXPECT_TRUE(std::filesystem::exists(out.string() + ".partial"));
     EXPECT_TRUE(std::filesystem::exists(dir.path / "b.checkpoint.h5")); // the last good state
 }

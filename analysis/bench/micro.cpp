@@ -1,0 +1,101 @@
+// Google Benchmark micro-benchmarks of the hot kernels: one contact force evaluation, a step of
+// a dense bed (list build amortised, forces, integration), a list build with the initial
+// forces, and a step of a contact-free gas (integration and overheads only).
+// Note: Debian's libbenchmark is built without NDEBUG and says so (build-notes P12).
+
+#include "pellet/engine/world.hpp"
+
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+using namespace pellet;
+
+namespace {
+
+void BM_HertzContact(benchmark::State& state)
+{
+    MaterialTable m;
+    m.add({"g", 5e6, 0.3, 2500});
+    m.setInteraction(0, 0, {0.5, 0.5, 0.0});
+    const ContactModel model;
+    const CoefficientTable table(m, model);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(-1, 1);
+    std::vector<ContactGeometry> g(1024);
+    for (auto& c : g) {
+        c.overlap = 1e-6 * (1.5 + u(rng));
+        c.normal = {0, 0, 1};
+        c.vRel = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
+        c.rEff = 2.5e-4;
+        c.mEff = 6.5e-7;
+        c.rollInertia = 1e-13;
+    }
+    std::vector<ContactHistory> h(g.size());
+    for (auto _ : state) {
+        for (std::size_t k = 0; k < g.size(); ++k) {
+            const ContactForce f = evaluateContact<NormalLaw::Hertz, NormalDamping::Viscoelastic, RollingLaw::None>(
+                model, table(0, 0), g[k], h[k], 1e-5);
+            benchmark::DoNotOptimize(f);
+        }
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(g.size()));
+}
+BENCHMARK(BM_HertzContact);
+
+/// A jittered cubic lattice of touching spheres in a box, slightly compressed: a dense bed.
+void denseBed(World& w, int side, double gapFraction)
+{
+    w.materials.add({"g", 5e6, 0.3, 2500});
+    w.materials.setInteraction(0, 0, {0.5, 0.5, 0.0});
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<double> u(-1, 1);
+    const double d = 1e-3, a = d * (1 + gapFraction);
+    for (int i = 0; i < side; ++i)
+        for (int j = 0; j < side; ++j)
+            for (int k = 0; k < side; ++k)
+                w.particles.add(
+                    {{(i + 0.5) * a + 1e-5 * u(rng), (j + 0.5) * a + 1e-5 * u(rng), (k + 0.5) * a + 1e-5 * u(rng)},
+                     {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)},
+                     {},
+                     d / 2,
+                     2500,
+                     0,
+                     kFlagNone});
+    w.settings.dt = 1e-5;
+    w.settings.skin = 1e-4;
+}
+
+void BM_StepDenseBed(benchmark::State& state)
+{
+    World w;
+    denseBed(w, int(state.range(0)), -0.002);
+    w.initialize();
+    for (auto _ : state) w.advance();
+    state.SetItemsProcessed(state.iterations() * std::int64_t(w.particles.size()));
+    state.counters["contacts"] = double(w.touchingPairs());
+}
+BENCHMARK(BM_StepDenseBed)->Arg(20)->Arg(40);
+
+void BM_BuildListAndForces(benchmark::State& state)
+{
+    World w;
+    denseBed(w, int(state.range(0)), -0.002);
+    for (auto _ : state) w.initialize();
+    state.SetItemsProcessed(state.iterations() * std::int64_t(w.particles.size()));
+}
+BENCHMARK(BM_BuildListAndForces)->Arg(20)->Arg(40);
+
+void BM_StepGas(benchmark::State& state)
+{
+    World w;
+    denseBed(w, int(state.range(0)), 2.0); // spacing 3 d: no contacts
+    w.initialize();
+    for (auto _ : state) w.advance();
+    state.SetItemsProcessed(state.iterations() * std::int64_t(w.particles.size()));
+}
+BENCHMARK(BM_StepGas)->Arg(40);
+
+} // namespace
+
+BENCHMARK_MAIN();
