@@ -4,4 +4,4 @@ target_include_directories(pellet_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
 target_link_libraries(pellet_scenarios PUBLIC pellet::plugins PRIVATE tomlplusplus::tomlplusplus pellet_warnings)
 
 add_executable(pellet src/main.cpp)
-target_link_libraries(pellet PRIVATE pellet_scenarios CLI11::CLI11 pellet_warnings)
+target_link_libraries(pellet PRIVATE pellet_scenarios pellet_analysis CLI11::CLI11 pellet_warnings)

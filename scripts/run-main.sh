@@ -6,4 +6,5 @@ cd "$(dirname "$0")/.."
 scripts/build.sh release
 mkdir -p out
 build/release/scenarios/pellet run scenarios/cases/pipe_settle.toml --out out/pipe_settle.h5
+build/release/scenarios/pellet analyze out/pipe_settle.h5 --window 0.1
 MPLBACKEND=Agg /usr/bin/python3 analysis/plots/pipe_summary.py out/pipe_settle.h5 out/pipe_settle

@@ -1,7 +1,7 @@
 #include "pellet/plugins/checkpoint.hpp"
 
 #include "builtin_parts.hpp"
-#include "h5.hpp"
+#include "pellet/plugins/h5.hpp"
 
 #include "pellet/plugins/builtin.hpp"
 

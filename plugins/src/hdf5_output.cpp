@@ -4,7 +4,7 @@
 // file under its final name is always whole. Layout: docs/output.md.
 
 #include "builtin_parts.hpp"
-#include "h5.hpp"
+#include "pellet/plugins/h5.hpp"
 
 #include "pellet/engine/world.hpp"
 #include "pellet/plugins/builtin.hpp"

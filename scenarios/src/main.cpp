@@ -4,6 +4,7 @@
 
 #include "session.hpp"
 
+#include "pellet/analysis/bed.hpp"
 #include "pellet/plugins/builtin.hpp"
 
 #include <CLI/CLI.hpp>
@@ -200,6 +201,62 @@ void printInfo(bool markdown)
 
 void onSignal(int) { stopRequested() = true; }
 
+/// `pellet analyze`: bed height and wall loads of an output, printed and written as JSON and
+/// Markdown next to it (OUTPUT.analysis.json, OUTPUT.analysis.md). docs/analysis.md.
+int analyze(const std::string& path, double window, const std::string& heightDefinition, double gravity)
+{
+    using namespace pellet::analysis;
+    const OutputFile f(path);
+    const BedHeightDefinition def = BedHeightDefinition::parse(heightDefinition);
+    const double bottom = bottomLevel(f.walls());
+    const Snapshot last = f.snapshot(f.snapshotCount() - 1);
+    const double from = last.time - window;
+    std::vector<double> heights, times;
+    for (std::size_t k = 0; k < f.snapshotCount(); ++k) {
+        const Snapshot s = f.snapshot(k);
+        times.push_back(s.time);
+        heights.push_back(bedHeight(s, def, bottom));
+    }
+    std::vector<double> inWindow;
+    for (std::size_t k = 0; k < heights.size(); ++k)
+        if (times[k] >= from) inWindow.push_back(heights[k]);
+    const MeanStd h = meanStd(inWindow);
+    const WallLoads loads = wallLoads(f, from);
+    double weight = 0.0;
+    for (double m : last.mass) weight += gravity * m;
+    const double support = loads.bottomVertical.mean + loads.wallVertical.mean;
+
+    std::ostringstream md, js;
+    md << std::setprecision(6) << "# Analysis of " << path << "\n\n"
+       << "- particles: " << last.id.size() << ", snapshots: " << f.snapshotCount() << ", last at t = " << last.time
+       << " s; averages over t >= " << from << " s\n"
+       << "- bed height (" << def.describe() << ", above z = " << bottom << " m): " << h.mean << " m, std " << h.std
+       << " m over " << h.samples << " snapshots\n"
+       << "- bottom support F_zb: " << loads.bottomVertical.mean << " N (std " << loads.bottomVertical.std << ")\n"
+       << "- lateral wall: F_nw " << loads.wallNormal.mean << " N (std " << loads.wallNormal.std << "), F_tw "
+       << loads.wallTangential.mean << " N (std " << loads.wallTangential.std << "), F_zw " << loads.wallVertical.mean
+       << " N (std " << loads.wallVertical.std << ")\n"
+       << "- weight of the bed (g = " << gravity << " m/s^2): " << weight
+       << " N; (F_zb + F_zw) / weight = " << support / weight << "\n";
+    js << std::setprecision(10) << "{\"file\":" << json(path) << ",\"particles\":" << last.id.size()
+       << ",\"window_from\":" << from << ",\"bed_height\":{\"definition\":" << json(def.describe())
+       << ",\"mean\":" << h.mean << ",\"std\":" << h.std << ",\"samples\":" << h.samples << "}"
+       << ",\"F_zb\":{\"mean\":" << loads.bottomVertical.mean << ",\"std\":" << loads.bottomVertical.std << "}"
+       << ",\"F_nw\":{\"mean\":" << loads.wallNormal.mean << ",\"std\":" << loads.wallNormal.std << "}"
+       << ",\"F_tw\":{\"mean\":" << loads.wallTangential.mean << ",\"std\":" << loads.wallTangential.std << "}"
+       << ",\"F_zw\":{\"mean\":" << loads.wallVertical.mean << ",\"std\":" << loads.wallVertical.std << "}"
+       << ",\"weight\":" << weight << ",\"support_over_weight\":" << support / weight
+       << ",\"bed_height_series\":{\"time\":[";
+    for (std::size_t k = 0; k < times.size(); ++k) js << (k ? "," : "") << times[k];
+    js << "],\"height\":[";
+    for (std::size_t k = 0; k < heights.size(); ++k) js << (k ? "," : "") << heights[k];
+    js << "]}}\n";
+    std::cout << md.str();
+    std::ofstream(path + ".analysis.md") << md.str();
+    std::ofstream(path + ".analysis.json") << js.str();
+    return 0;
+}
+
 /// One line per run: what the benchmark programs and the side-by-side script parse.
 int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat)
 {
@@ -333,6 +390,13 @@ int main(int argc, char** argv)
     benchCmd->add_option("--threads", threads, "worker threads (default: all cores)");
     benchCmd->add_option("--steps", steps, "steps to time (default: the scene's stages)");
     benchCmd->add_option("--repeat", repeat, "runs, each from the initial state")->check(CLI::Range(1, 1000));
+    std::string heightDefinition = "top_fraction:0.05";
+    double window = 2.0, gravity = 9.81;
+    auto* analyzeCmd = app.add_subcommand("analyze", "bed height and wall loads of an output (docs/analysis.md)");
+    analyzeCmd->add_option("output", scene, "a pellet output file (HDF5)")->required();
+    analyzeCmd->add_option("--window", window, "average over the last this many seconds [s]");
+    analyzeCmd->add_option("--height", heightDefinition, "bed height: max_top, top_fraction:F or quantile:Q");
+    analyzeCmd->add_option("--gravity", gravity, "|g| for the weight of the bed [m/s^2]");
     auto* infoCmd = app.add_subcommand("info", "version and registered plugins");
     infoCmd->add_flag("--markdown", markdown, "print the TOML reference as Markdown");
 
@@ -354,8 +418,12 @@ int main(int argc, char** argv)
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         if (*checkCmd) return check(scene);
         if (*benchCmd) return bench(scene, threads, steps, repeat);
+        if (*analyzeCmd) return analyze(scene, window, heightDefinition, gravity);
         return run(scene, out, restart, quiet, log, threads);
     } catch (const SceneError& e) {
+        std::cerr << "error: " << e.what() << std::endl;
+        return kExitBadInput;
+    } catch (const pellet::analysis::AnalysisError& e) {
         std::cerr << "error: " << e.what() << std::endl;
         return kExitBadInput;
     } catch (const SetupError& e) {

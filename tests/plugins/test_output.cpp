@@ -3,7 +3,7 @@
 
 #include "support.hpp"
 
-#include "../../plugins/src/h5.hpp"
+#include "pellet/plugins/h5.hpp"
 #include "session.hpp"
 
 #include <gtest/gtest.h>

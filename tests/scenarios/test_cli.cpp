@@ -57,6 +57,10 @@ TEST(Cli, BadScenesExitWithCodeTwo)
         EXPECT_TRUE(std::filesystem::is_empty(dir.path)) << e.path().filename() << " left a file behind";
     }
     EXPECT_EQ(shell("run /nonexistent/scene.toml").code, 2);
+    std::ofstream(dir.path / "not.h5") << "text";
+    const Result a = shell("analyze " + (dir.path / "not.h5").string());
+    EXPECT_EQ(a.code, 2);
+    EXPECT_NE(a.out.find("not an HDF5 file"), std::string::npos) << a.out;
     EXPECT_EQ(shell("frobnicate").code, 2);
 }
 

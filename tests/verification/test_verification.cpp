@@ -2,24 +2,9 @@
 // check of every benchmark must pass. Each check states its expected value, its source and its
 // tolerance with the reason.
 
-#include "cases.hpp"
-
-#include <gtest/gtest.h>
+#include "expect_checks.hpp"
 
 using namespace pellet::verification;
-
-namespace {
-
-void expectAll(const Results& r)
-{
-    ASSERT_FALSE(r.checks.empty());
-    for (const auto& c : r.checks)
-        EXPECT_TRUE(c.passed()) << c.benchmark << ": " << c.quantity << ": expected " << c.expected << ", measured "
-                                << c.measured << " (error " << c.error() << ", tolerance " << c.tolerance << "; "
-                                << c.source << ")";
-}
-
-} // namespace
 
 TEST(ChungOoi, Test1ElasticImpactOfTwoSpheres) { expectAll(chungOoi1()); }
 TEST(ChungOoi, Test2ElasticImpactOnARigidWall) { expectAll(chungOoi2()); }

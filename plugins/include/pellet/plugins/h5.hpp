@@ -1,6 +1,7 @@
 #pragma once
-// A thin RAII layer over the HDF5 C API: just what pellet's files need (fixed-size datasets
-// of numbers and 3-vectors, string and number attributes, groups).
+/// @file h5.hpp
+/// A thin RAII layer over the HDF5 C API: just what pellet's files need (fixed-size datasets
+/// of numbers and 3-vectors, string and number attributes, groups).
 
 #include "pellet/engine/vec3.hpp"
 

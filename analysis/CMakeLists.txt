@@ -1,0 +1,7 @@
+add_library(pellet_analysis src/output_file.cpp src/bed.cpp)
+add_library(pellet::analysis ALIAS pellet_analysis)
+target_include_directories(pellet_analysis PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(pellet_analysis PUBLIC pellet::engine PRIVATE pellet::plugins hdf5::hdf5 pellet_warnings)
+
+add_subdirectory(verification)
+add_subdirectory(bench)

@@ -1,0 +1,68 @@
+#pragma once
+/// @file output_file.hpp
+/// Reads a pellet output file (docs/output.md) for the analyses: snapshots, walls, the time
+/// series. A file that is not HDF5, not pellet's, or not complete gives an AnalysisError that
+/// says which.
+
+#include "pellet/engine/vec3.hpp"
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pellet::analysis {
+
+struct AnalysisError : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
+struct Snapshot {
+    double time = 0.0;
+    std::uint64_t step = 0;
+    std::vector<std::uint32_t> id;
+    std::vector<Vec3> position, velocity;
+    std::vector<double> radius, mass;
+};
+
+struct WallInfo {
+    std::string type;     ///< "plane" or "cylinder"
+    Vec3 point, normal;   ///< plane
+    Vec3 axisPoint, axis; ///< cylinder
+    double radius = 0.0;  ///< cylinder
+};
+
+/// Loads received by each wall over time (docs/output.md): per sample and wall, the normal and
+/// tangential parts of the load [N] and the sum of the signed normal forces [N].
+struct WallSeries {
+    std::vector<double> time;
+    std::vector<std::vector<Vec3>> normal, tangential; ///< [sample][wall]
+    std::vector<std::vector<double>> normalMagnitude;  ///< [sample][wall]
+};
+
+class OutputFile {
+public:
+    explicit OutputFile(const std::filesystem::path& path);
+    ~OutputFile();
+    OutputFile(OutputFile&&) noexcept;
+
+    const std::filesystem::path& path() const { return mPath; }
+    std::size_t snapshotCount() const { return mSnapshots.size(); }
+    Snapshot snapshot(std::size_t k) const;
+    const std::vector<WallInfo>& walls() const { return mWalls; }
+    const WallSeries& wallSeries() const { return mSeries; }
+    const std::string& sceneText() const { return mSceneText; }
+
+private:
+    std::filesystem::path mPath;
+    std::vector<std::string> mSnapshots;
+    std::vector<WallInfo> mWalls;
+    WallSeries mSeries;
+    std::string mSceneText;
+    struct Handle;
+    std::unique_ptr<Handle> mHandle;
+};
+
+} // namespace pellet::analysis

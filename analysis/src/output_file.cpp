@@ -1,0 +1,130 @@
+#include "pellet/analysis/output_file.hpp"
+
+#include "pellet/plugins/h5.hpp"
+
+#include <algorithm>
+#include <fstream>
+
+namespace pellet::analysis {
+
+struct OutputFile::Handle {
+    h5::Handle file;
+};
+
+namespace {
+
+bool looksLikeHdf5(const std::filesystem::path& p)
+{
+    std::ifstream in(p, std::ios::binary);
+    char sig[8] = {};
+    in.read(sig, 8);
+    return in.gcount() == 8 && std::equal(sig, sig + 8, "\x89HDF\r\n\x1a\n");
+}
+
+std::vector<std::string> children(hid_t group)
+{
+    std::vector<std::string> names;
+    H5Literate(
+        group, H5_INDEX_NAME, H5_ITER_INC, nullptr,
+        [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+            static_cast<std::vector<std::string>*>(out)->push_back(name);
+            return 0;
+        },
+        &names);
+    return names;
+}
+
+} // namespace
+
+OutputFile::OutputFile(const std::filesystem::path& path) : mPath(path), mHandle(std::make_unique<Handle>())
+{
+    const std::string p = path.string();
+    if (!std::filesystem::is_regular_file(path)) throw AnalysisError(p + ": no such file");
+    if (!looksLikeHdf5(path)) throw AnalysisError(p + ": not an HDF5 file");
+    try {
+        mHandle->file = h5::openFile(p);
+    } catch (const std::runtime_error&) {
+        throw AnalysisError(p + ": an HDF5 file that cannot be opened (truncated or corrupt)");
+    }
+    const hid_t f = mHandle->file;
+    if (!h5::exists(f, "pellet") || !h5::exists(f, "snapshots") || !h5::exists(f, "walls"))
+        throw AnalysisError(p + ": an HDF5 file, but not a pellet output (no /pellet, /snapshots or /walls)");
+    try {
+        auto meta = h5::openGroup(f, "pellet");
+        if (H5Aexists(meta, "complete") <= 0 || h5::readAttribute<std::uint8_t>(meta, "complete") != 1)
+            throw AnalysisError(p + ": a pellet output of a run that did not complete");
+        mSceneText = h5::readStringAttribute(h5::openGroup(f, "scene"), "text");
+        auto snaps = h5::openGroup(f, "snapshots");
+        mSnapshots = children(snaps);
+        if (mSnapshots.empty()) throw AnalysisError(p + ": a pellet output without snapshots");
+        auto walls = h5::openGroup(f, "walls");
+        const auto count = h5::readAttribute<std::uint64_t>(walls, "count");
+        for (std::uint64_t k = 0; k < count; ++k) {
+            auto g = h5::openGroup(walls, std::to_string(k));
+            WallInfo w;
+            w.type = h5::readStringAttribute(g, "type");
+            if (w.type == "plane") {
+                w.point = h5::readVec3Attribute(g, "point");
+                w.normal = h5::readVec3Attribute(g, "normal");
+            } else if (w.type == "cylinder") {
+                w.axisPoint = h5::readVec3Attribute(g, "axis_point");
+                w.axis = h5::readVec3Attribute(g, "axis");
+                w.radius = h5::readAttribute<double>(g, "radius");
+            }
+            mWalls.push_back(w);
+        }
+        auto ts = h5::openGroup(f, "timeseries");
+        mSeries.time = h5::read<double>(ts, "time");
+        const std::size_t nw = mWalls.size(), n = mSeries.time.size();
+        if (nw > 0) {
+            const auto wn = h5::read<double>(ts, "wall_normal_force", 3 * nw);
+            const auto wt = h5::read<double>(ts, "wall_tangential_force", 3 * nw);
+            const auto wm = h5::read<double>(ts, "wall_normal_magnitude", nw);
+            if (wn.size() != 3 * nw * n || wm.size() != nw * n)
+                throw AnalysisError(p + ": time series of different lengths");
+            for (std::size_t k = 0; k < n; ++k) {
+                mSeries.normal.emplace_back();
+                mSeries.tangential.emplace_back();
+                mSeries.normalMagnitude.emplace_back();
+                for (std::size_t w = 0; w < nw; ++w) {
+                    const std::size_t o = (k * nw + w) * 3;
+                    mSeries.normal.back().push_back({wn[o], wn[o + 1], wn[o + 2]});
+                    mSeries.tangential.back().push_back({wt[o], wt[o + 1], wt[o + 2]});
+                    mSeries.normalMagnitude.back().push_back(wm[k * nw + w]);
+                }
+            }
+        }
+    } catch (const AnalysisError&) {
+        throw;
+    } catch (const std::runtime_error& e) {
+        throw AnalysisError(p + ": a damaged pellet output (" + e.what() + ")");
+    }
+}
+
+OutputFile::~OutputFile() = default;
+OutputFile::OutputFile(OutputFile&&) noexcept = default;
+
+Snapshot OutputFile::snapshot(std::size_t k) const
+{
+    try {
+        auto g = h5::openGroup(h5::openGroup(mHandle->file, "snapshots"), mSnapshots.at(k));
+        Snapshot s;
+        s.time = h5::readAttribute<double>(g, "time");
+        s.step = h5::readAttribute<std::uint64_t>(g, "step");
+        s.id = h5::read<std::uint32_t>(g, "id");
+        s.position = h5::readVec3(g, "position");
+        s.velocity = h5::readVec3(g, "velocity");
+        s.radius = h5::read<double>(g, "radius");
+        s.mass = h5::read<double>(g, "mass");
+        const std::size_t n = s.id.size();
+        if (s.position.size() != n || s.velocity.size() != n || s.radius.size() != n || s.mass.size() != n)
+            throw AnalysisError(mPath.string() + ": snapshot " + mSnapshots[k] + " has columns of different lengths");
+        return s;
+    } catch (const AnalysisError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw AnalysisError(mPath.string() + ": snapshot " + std::to_string(k) + " is damaged (" + e.what() + ")");
+    }
+}
+
+} // namespace pellet::analysis

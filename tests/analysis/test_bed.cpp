@@ -1,0 +1,94 @@
+// The analysis of outputs: bed height of a hand-made configuration, the wall loads of the
+// settled dry pipe against its weight, and clear errors for files that are not whole pellet
+// outputs.
+
+#include "support.hpp"
+
+#include "pellet/analysis/bed.hpp"
+#include "pellet/plugins/h5.hpp"
+#include "session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace pellet;
+using namespace pellet::analysis;
+
+TEST(BedHeight, HandComputedValuesOfAStaticConfiguration)
+{
+    Snapshot s;
+    s.position = {{0, 0, 0.010}, {0, 0, 0.030}, {0, 0, 0.020}, {0, 0, 0.050}};
+    s.radius = {0.002, 0.002, 0.002, 0.004};
+    const double bottom = 0.001;
+    // max(z + r) = 0.054; highest half by z + r: 0.054 and 0.032; centres sorted 0.01, 0.02,
+    // 0.03, 0.05, the median between the 2nd and 3rd: 0.025.
+    EXPECT_DOUBLE_EQ(bedHeight(s, BedHeightDefinition::parse("max_top"), bottom), 0.054 - bottom);
+    EXPECT_DOUBLE_EQ(bedHeight(s, BedHeightDefinition::parse("top_fraction:0.5"), bottom), 0.043 - bottom);
+    EXPECT_DOUBLE_EQ(bedHeight(s, BedHeightDefinition::parse("quantile:0.5"), bottom), 0.025 - bottom);
+    EXPECT_DOUBLE_EQ(bedHeight(s, BedHeightDefinition::parse("quantile:1"), bottom), 0.050 - bottom);
+    EXPECT_THROW(BedHeightDefinition::parse("top_fraction:1.5"), AnalysisError);
+    EXPECT_THROW(BedHeightDefinition::parse("median"), AnalysisError);
+    EXPECT_THROW(BedHeightDefinition::parse("quantile:x"), AnalysisError);
+}
+
+TEST(WallLoads, SettledPipeBottomPlusWallCarryTheWeight)
+{
+    test::TempDir dir("analysis");
+    RunOptions opt;
+    opt.outputPath = dir.path / "pipe.h5";
+    ASSERT_EQ(runScene(test::sourceDir() / "scenarios/cases/pipe_settle.toml", opt).outcome.status,
+              RunStatus::Completed);
+    const OutputFile f(*opt.outputPath);
+    const Snapshot last = f.snapshot(f.snapshotCount() - 1);
+    double weight = 0.0;
+    for (double m : last.mass) weight += 9.81 * m;
+    const WallLoads l = wallLoads(f, last.time - 0.05);
+    EXPECT_GT(l.bottomVertical.samples, 10u);
+    // 0.5 %: the tolerance; at rest the balance holds to far better.
+    EXPECT_NEAR((l.bottomVertical.mean + l.wallVertical.mean) / weight, 1.0, 5e-3);
+    EXPECT_GT(l.wallNormal.mean, l.wallTangential.mean); // the wall pushes more than it rubs (mu_w = 0.1)
+    EXPECT_NEAR(l.wallTangential.mean, l.wallVertical.mean, 0.2 * l.wallVertical.mean); // friction is mostly vertical
+}
+
+TEST(OutputFile, FilesThatAreNotWholePelletOutputsGiveClearErrors)
+{
+    test::TempDir dir("analysis-bad");
+    auto expectError = [](const std::filesystem::path& p, const std::string& what) {
+        try {
+            OutputFile f(p);
+            ADD_FAILURE() << p << " was accepted";
+        } catch (const AnalysisError& e) {
+            EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+        }
+    };
+    expectError(dir.path / "missing.h5", "no such file");
+    std::ofstream(dir.path / "text.h5") << "not hdf5\n";
+    expectError(dir.path / "text.h5", "not an HDF5 file");
+    {
+        auto f = h5::createFile((dir.path / "foreign.h5").string());
+        h5::createGroup(f, "something");
+    }
+    expectError(dir.path / "foreign.h5", "not a pellet output");
+
+    RunOptions opt;
+    opt.outputPath = dir.path / "pipe.h5";
+    ASSERT_EQ(runScene(test::sourceDir() / "scenarios/cases/pipe_settle.toml", opt).outcome.status,
+              RunStatus::Completed);
+    {
+        std::ifstream in(*opt.outputPath, std::ios::binary);
+        std::string bytes((std::istreambuf_iterator<char>(in)), {});
+        std::ofstream(dir.path / "truncated.h5", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+    }
+    expectError(dir.path / "truncated.h5", "truncated or corrupt");
+    // A run that did not complete leaves NAME.partial without the complete mark.
+    std::filesystem::copy_file(*opt.outputPath, dir.path / "incomplete.h5");
+    {
+        const hid_t f = H5Fopen((dir.path / "incomplete.h5").string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        const hid_t g = H5Gopen2(f, "pellet", H5P_DEFAULT);
+        H5Adelete(g, "complete");
+        H5Gclose(g);
+        H5Fclose(f);
+    }
+    expectError(dir.path / "incomplete.h5", "did not complete");
+}
