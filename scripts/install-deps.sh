@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config zlib1g-dev
   libeigen3-dev libtbb-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  libsundials-dev libopenvdb-dev libboost-dev libboost-iostreams-dev
+  libsundials-dev libopenvdb-dev libboost-dev libboost-iostreams-dev libcgal-dev
   python3-numpy python3-h5py python3-matplotlib
 )
 
