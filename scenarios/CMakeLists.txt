@@ -5,3 +5,6 @@ target_link_libraries(pellet_scenarios PUBLIC pellet::plugins PRIVATE tomlpluspl
 
 add_executable(pellet src/main.cpp)
 target_link_libraries(pellet PRIVATE pellet_scenarios pellet_analysis CLI11::CLI11 pellet_warnings)
+
+# The plot script of `pellet analyze --plots` lives beside the executable.
+configure_file(${PROJECT_SOURCE_DIR}/analysis/plots/analyze_plots.py ${CMAKE_CURRENT_BINARY_DIR}/analyze_plots.py COPYONLY)

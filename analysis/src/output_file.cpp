@@ -127,4 +127,30 @@ Snapshot OutputFile::snapshot(std::size_t k) const
     }
 }
 
+Contacts OutputFile::contacts(std::size_t k) const
+{
+    Contacts c;
+    try {
+        auto g = h5::openGroup(h5::openGroup(mHandle->file, "snapshots"), mSnapshots.at(k));
+        if (!h5::exists(g, "contacts")) return c;
+        auto pp = h5::openGroup(g, "contacts");
+        c.idA = h5::read<std::uint32_t>(pp, "id_a");
+        c.idB = h5::read<std::uint32_t>(pp, "id_b");
+        c.force = h5::readVec3(pp, "force");
+        auto pw = h5::openGroup(g, "wall_contacts");
+        c.wallId = h5::read<std::uint32_t>(pw, "id");
+        c.wall = h5::read<std::uint32_t>(pw, "wall");
+        c.wallForce = h5::readVec3(pw, "force");
+        if (c.idB.size() != c.idA.size() || c.force.size() != c.idA.size() || c.wall.size() != c.wallId.size() ||
+            c.wallForce.size() != c.wallId.size())
+            throw AnalysisError(mPath.string() + ": contact lists of different lengths");
+    } catch (const AnalysisError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw AnalysisError(mPath.string() + ": the contacts of snapshot " + std::to_string(k) + " are damaged (" +
+                            e.what() + ")");
+    }
+    return c;
+}
+
 } // namespace pellet::analysis

@@ -92,3 +92,26 @@ TEST(OutputFile, FilesThatAreNotWholePelletOutputsGiveClearErrors)
     }
     expectError(dir.path / "incomplete.h5", "did not complete");
 }
+
+#include "pellet/analysis/regime.hpp"
+
+TEST(Regime, TheSettledDryPipeIsAFixedBed)
+{
+    test::TempDir dir("regime");
+    RunOptions opt;
+    opt.outputPath = dir.path / "pipe.h5";
+    ASSERT_EQ(runScene(test::sourceDir() / "scenarios/cases/pipe_settle.toml", opt).outcome.status,
+              RunStatus::Completed);
+    const OutputFile f(*opt.outputPath);
+    std::vector<Snapshot> window;
+    for (std::size_t k = f.snapshotCount() - 3; k < f.snapshotCount(); ++k) window.push_back(f.snapshot(k));
+    const auto cyl =
+        std::find_if(f.walls().begin(), f.walls().end(), [](const WallInfo& w) { return w.type == "cylinder"; });
+    ASSERT_NE(cyl, f.walls().end());
+    const Regime r = classify(window, *cyl, bottomLevel(f.walls()));
+    EXPECT_EQ(r.name, "fixed bed") << r.reason;
+    EXPECT_DOUBLE_EQ(r.mobility, 0.0);
+    // At D/d = 4.3 most particles touch the wall, but not all: chi between the two ends.
+    EXPECT_GT(r.structureIndex, 0.1);
+    EXPECT_LT(r.structureIndex, 0.9);
+}

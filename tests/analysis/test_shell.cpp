@@ -103,3 +103,53 @@ TEST(Shell, RandomPointsHavePoissonVoronoiStatistics)
     EXPECT_NEAR(st.meanCoordination, 6.0, 0.03);
     EXPECT_NEAR(st.coordinationStd, 1.335, 0.03);
 }
+
+#include "pellet/analysis/regime.hpp"
+
+namespace {
+
+/// Snapshots of particles on (or moved off) a lattice wrapped on the inside of a pipe wall.
+Snapshot onCylinder(const ShellPoints& lat, double rShell, double radius, double jitter, std::uint32_t seed)
+{
+    Snapshot s;
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (std::size_t i = 0; i < lat.point.size(); ++i) {
+        const double theta = lat.point[i][0] / rShell;
+        s.position.push_back({rShell * std::cos(theta) + jitter * u(rng), rShell * std::sin(theta) + jitter * u(rng),
+                              lat.point[i][1] + jitter * u(rng)});
+        s.velocity.push_back({});
+        s.radius.push_back(radius);
+        s.mass.push_back(1e-4);
+        s.id.push_back(std::uint32_t(i));
+    }
+    return s;
+}
+
+} // namespace
+
+TEST(Regime, AStaticLatticeOnTheWallIsACrystalShellAndAShakenOneIsFluidized)
+{
+    const double d = 5.88e-3, R = 0.0127, rShell = R - d / 2;
+    const int columns = int(2 * M_PI * rShell / d);
+    ShellPoints lat = lattice(columns, 12, 2 * M_PI * rShell / columns, 0.0);
+    WallInfo pipe;
+    pipe.type = "cylinder";
+    pipe.axis = {0, 0, 1};
+    pipe.radius = R;
+    const Snapshot a = onCylinder(lat, rShell, d / 2, 0.0, 1);
+    const Regime still = classify({a, a, a}, pipe, 0.0);
+    EXPECT_EQ(still.name, "crystal-like shell") << still.reason;
+    EXPECT_DOUBLE_EQ(still.structureIndex, 0.0);
+    EXPECT_DOUBLE_EQ(still.hollowness, 1.0);
+    // Every particle moves by about d/3 between snapshots: nothing caged, everything mobile.
+    const Regime shaken = classify({onCylinder(lat, rShell, d / 2, d / 3, 1), onCylinder(lat, rShell, d / 2, d / 3, 2),
+                                    onCylinder(lat, rShell, d / 2, d / 3, 3)},
+                                   pipe, 0.0);
+    EXPECT_EQ(shaken.name, "fluidized") << shaken.reason;
+    EXPECT_GT(shaken.structureIndex, 0.95);
+    // Alternating: still, then shaken.
+    const Regime metastable =
+        classify({a, a, onCylinder(lat, rShell, d / 2, d / 3, 4), onCylinder(lat, rShell, d / 2, d / 3, 5)}, pipe, 0.0);
+    EXPECT_EQ(metastable.name, "metastable") << metastable.reason;
+}

@@ -27,6 +27,14 @@ struct Snapshot {
     std::vector<double> radius, mass;
 };
 
+/// The contact lists of a snapshot (docs/output.md).
+struct Contacts {
+    std::vector<std::uint32_t> idA, idB;     ///< particle pairs
+    std::vector<Vec3> force;                 ///< on a by b [N]
+    std::vector<std::uint32_t> wallId, wall; ///< particle-wall contacts: particle id, wall index
+    std::vector<Vec3> wallForce;             ///< on the particle by the wall [N]
+};
+
 struct WallInfo {
     std::string type;     ///< "plane" or "cylinder"
     Vec3 point, normal;   ///< plane
@@ -51,6 +59,8 @@ public:
     const std::filesystem::path& path() const { return mPath; }
     std::size_t snapshotCount() const { return mSnapshots.size(); }
     Snapshot snapshot(std::size_t k) const;
+    /// Empty when the output was written without contact lists.
+    Contacts contacts(std::size_t k) const;
     const std::vector<WallInfo>& walls() const { return mWalls; }
     const WallSeries& wallSeries() const { return mSeries; }
     const std::string& sceneText() const { return mSceneText; }
