@@ -50,6 +50,35 @@ TEST(Shell, TriangularLatticeIsAllSixfoldWithPerfectHexaticOrder)
     }
 }
 
+TEST(Shell, AChiralHelixLatticeIsAllSixfoldToo)
+{
+    // The triangular lattice rolled up along C = n a1 + m a2 (a1 = a (1, 0), a2 = a (1/2, sqrt 3/2)),
+    // so that its rows wind around the pipe as helices; C becomes the circumference.
+    const double a = 5.88e-3;
+    for (auto [n, m] : {std::pair{10, 3}, std::pair{9, 2}, std::pair{8, 8}}) {
+        const double cx = a * (n + 0.5 * m), cz = a * (std::sqrt(3.0) / 2 * m);
+        const double period = std::hypot(cx, cz), c = cx / period, sn = cz / period;
+        ShellPoints s;
+        s.meanDiameter = a;
+        s.period = period;
+        for (int i = -80; i <= 80; ++i)
+            for (int j = -80; j <= 80; ++j) {
+                const double x = a * (i + 0.5 * j), z = a * std::sqrt(3.0) / 2 * j;
+                const double u = c * x + sn * z, w = -sn * x + c * z; // rotate C onto the x axis
+                // One period, and a height, cut between lattice points (a cut through a row of
+                // points would keep some of them twice or not at all by round-off).
+                const double u0 = 0.3137 * a;
+                if (u < u0 || u >= period + u0 || w < 0.13 * a || w > 12.13 * a) continue;
+                s.point.push_back({u - u0, w});
+                s.id.push_back(std::uint32_t(s.id.size()));
+            }
+        const ShellTessellation t = tessellate(s);
+        ASSERT_GT(t.stats.cells, 50u) << n << "," << m;
+        EXPECT_DOUBLE_EQ(t.stats.fraction6, 1.0) << n << "," << m;
+        EXPECT_GT(t.stats.meanPsi6, 0.99) << n << "," << m;
+    }
+}
+
 TEST(Shell, StatisticsDoNotDependOnTheTurnOrTheSeam)
 {
     const double a = 5.88e-3;
