@@ -35,11 +35,8 @@ TEST(BedHeight, HandComputedValuesOfAStaticConfiguration)
 TEST(WallLoads, SettledPipeBottomPlusWallCarryTheWeight)
 {
     test::TempDir dir("analysis");
-    RunOptions opt;
-    opt.outputPath = dir.path / "pipe.h5";
-    ASSERT_EQ(runScene(test::sourceDir() / "scenarios/cases/pipe_settle.toml", opt).outcome.status,
-              RunStatus::Completed);
-    const OutputFile f(*opt.outputPath);
+    const auto output = test::runSettledPipe(dir);
+    const OutputFile f(output);
     const Snapshot last = f.snapshot(f.snapshotCount() - 1);
     double weight = 0.0;
     for (double m : last.mass) weight += 9.81 * m;
@@ -71,18 +68,15 @@ TEST(OutputFile, FilesThatAreNotWholePelletOutputsGiveClearErrors)
     }
     expectError(dir.path / "foreign.h5", "not a pellet output");
 
-    RunOptions opt;
-    opt.outputPath = dir.path / "pipe.h5";
-    ASSERT_EQ(runScene(test::sourceDir() / "scenarios/cases/pipe_settle.toml", opt).outcome.status,
-              RunStatus::Completed);
+    const auto output = test::runSettledPipe(dir);
     {
-        std::ifstream in(*opt.outputPath, std::ios::binary);
+        std::ifstream in(output, std::ios::binary);
         std::string bytes((std::istreambuf_iterator<char>(in)), {});
         std::ofstream(dir.path / "truncated.h5", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
     }
     expectError(dir.path / "truncated.h5", "truncated or corrupt");
     // A run that did not complete leaves NAME.partial without the complete mark.
-    std::filesystem::copy_file(*opt.outputPath, dir.path / "incomplete.h5");
+    std::filesystem::copy_file(output, dir.path / "incomplete.h5");
     {
         const hid_t f = H5Fopen((dir.path / "incomplete.h5").string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
         const hid_t g = H5Gopen2(f, "pellet", H5P_DEFAULT);
@@ -98,11 +92,8 @@ TEST(OutputFile, FilesThatAreNotWholePelletOutputsGiveClearErrors)
 TEST(Regime, TheSettledDryPipeIsAFixedBed)
 {
     test::TempDir dir("regime");
-    RunOptions opt;
-    opt.outputPath = dir.path / "pipe.h5";
-    ASSERT_EQ(runScene(test::sourceDir() / "scenarios/cases/pipe_settle.toml", opt).outcome.status,
-              RunStatus::Completed);
-    const OutputFile f(*opt.outputPath);
+    const auto output = test::runSettledPipe(dir);
+    const OutputFile f(output);
     std::vector<Snapshot> window;
     for (std::size_t k = f.snapshotCount() - 3; k < f.snapshotCount(); ++k) window.push_back(f.snapshot(k));
     const auto cyl =
