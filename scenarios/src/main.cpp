@@ -302,7 +302,9 @@ int analyze(const std::string& path, double window, const std::string& heightDef
             const ShellCell& c = t.cells[i];
             js << (i ? "," : "") << "{\"s\":" << shell.point[i][0] << ",\"z\":" << shell.point[i][1]
                << ",\"n\":" << c.neighbors.size() << ",\"edge\":" << (c.edge ? "true" : "false")
-               << ",\"psi6\":" << c.psi6 << ",\"cell\":[";
+               << ",\"psi6\":" << c.psi6 << ",\"bond_angles\":";
+            jsonList(js, c.bondAngles);
+            js << ",\"cell\":[";
             for (std::size_t k = 0; k < c.cell.size(); ++k)
                 js << (k ? "," : "") << "[" << c.cell[k][0] << "," << c.cell[k][1] << "]";
             js << "]}";
