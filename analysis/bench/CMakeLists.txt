@@ -7,6 +7,9 @@ if(PELLET_BUILD_TESTS)
   add_test(NAME StabilityMap COMMAND pellet-stability ${CMAKE_CURRENT_BINARY_DIR}/stability.md)
 endif()
 
+add_executable(pellet-scaling scaling.cpp)
+target_link_libraries(pellet-scaling PRIVATE pellet::engine pellet_warnings)
+
 find_package(benchmark CONFIG REQUIRED)
 add_executable(pellet-micro micro.cpp)
 target_link_libraries(pellet-micro PRIVATE pellet::engine benchmark::benchmark pellet_warnings)
