@@ -3,6 +3,8 @@
 // forces, and a step of a contact-free gas (integration and overheads only).
 // Note: Debian's libbenchmark is built without NDEBUG and says so (build-notes P12).
 
+#include "lattice_bed.hpp"
+
 #include "pellet/engine/world.hpp"
 
 #include <benchmark/benchmark.h>
@@ -43,33 +45,10 @@ void BM_HertzContact(benchmark::State& state)
 }
 BENCHMARK(BM_HertzContact);
 
-/// A jittered cubic lattice of touching spheres in a box, slightly compressed: a dense bed.
-void denseBed(World& w, int side, double gapFraction)
-{
-    w.materials.add({"g", 5e6, 0.3, 2500});
-    w.materials.setInteraction(0, 0, {0.5, 0.5, 0.0});
-    std::mt19937 rng(2);
-    std::uniform_real_distribution<double> u(-1, 1);
-    const double d = 1e-3, a = d * (1 + gapFraction);
-    for (int i = 0; i < side; ++i)
-        for (int j = 0; j < side; ++j)
-            for (int k = 0; k < side; ++k)
-                w.particles.add(
-                    {{(i + 0.5) * a + 1e-5 * u(rng), (j + 0.5) * a + 1e-5 * u(rng), (k + 0.5) * a + 1e-5 * u(rng)},
-                     {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)},
-                     {},
-                     d / 2,
-                     2500,
-                     0,
-                     kFlagNone});
-    w.settings.dt = 1e-5;
-    w.settings.skin = 1e-4;
-}
-
 void BM_StepDenseBed(benchmark::State& state)
 {
     World w;
-    denseBed(w, int(state.range(0)), -0.002);
+    bench::latticeBed(w, int(state.range(0)), -0.002);
     w.initialize();
     for (auto _ : state) w.advance();
     state.SetItemsProcessed(state.iterations() * std::int64_t(w.particles.size()));
@@ -80,7 +59,7 @@ BENCHMARK(BM_StepDenseBed)->Arg(20)->Arg(40);
 void BM_BuildListAndForces(benchmark::State& state)
 {
     World w;
-    denseBed(w, int(state.range(0)), -0.002);
+    bench::latticeBed(w, int(state.range(0)), -0.002);
     for (auto _ : state) w.initialize();
     state.SetItemsProcessed(state.iterations() * std::int64_t(w.particles.size()));
 }
@@ -89,7 +68,7 @@ BENCHMARK(BM_BuildListAndForces)->Arg(20)->Arg(40);
 void BM_StepGas(benchmark::State& state)
 {
     World w;
-    denseBed(w, int(state.range(0)), 2.0); // spacing 3 d: no contacts
+    bench::latticeBed(w, int(state.range(0)), 2.0); // spacing 3 d: no contacts
     w.initialize();
     for (auto _ : state) w.advance();
     state.SetItemsProcessed(state.iterations() * std::int64_t(w.particles.size()));

@@ -3,6 +3,8 @@
 // 3 contacts per particle, no walls), on 1 and 2 threads. Prints one line per run.
 // Usage: pellet-scaling [STEPS]
 
+#include "lattice_bed.hpp"
+
 #include "pellet/engine/world.hpp"
 
 #include <tbb/global_control.h>
@@ -13,7 +15,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
-#include <random>
 
 using namespace pellet;
 
@@ -26,28 +27,6 @@ long residentKiB()
     return u.ru_maxrss;
 }
 
-void denseBed(World& w, int side)
-{
-    w.materials.add({"g", 5e6, 0.3, 2500});
-    w.materials.setInteraction(0, 0, {0.5, 0.5, 0.0});
-    std::mt19937 rng(2);
-    std::uniform_real_distribution<double> u(-1, 1);
-    const double d = 1e-3, a = 0.998 * d;
-    for (int i = 0; i < side; ++i)
-        for (int j = 0; j < side; ++j)
-            for (int k = 0; k < side; ++k)
-                w.particles.add(
-                    {{(i + 0.5) * a + 1e-5 * u(rng), (j + 0.5) * a + 1e-5 * u(rng), (k + 0.5) * a + 1e-5 * u(rng)},
-                     {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)},
-                     {},
-                     d / 2,
-                     2500,
-                     0,
-                     kFlagNone});
-    w.settings.dt = 1e-5;
-    w.settings.skin = 1e-4;
-}
-
 } // namespace
 
 int main(int argc, char** argv)
@@ -58,7 +37,7 @@ int main(int argc, char** argv)
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
             const long before = residentKiB();
             World w;
-            denseBed(w, side);
+            bench::latticeBed(w, side, -0.002);
             w.initialize();
             const auto t0 = std::chrono::steady_clock::now();
             for (int k = 0; k < steps; ++k) w.advance();
