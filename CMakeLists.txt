@@ -40,6 +40,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(plugins)
+add_subdirectory(fluid)
 add_subdirectory(scenarios)
 add_subdirectory(analysis)
 

@@ -41,3 +41,23 @@ if(PELLET_FUZZ)
   target_link_options(fuzz_scene PRIVATE -fsanitize=fuzzer)
   target_link_libraries(fuzz_scene PRIVATE pellet_scenarios)
 endif()
+
+# The fluid plugin: drag laws, grid and void fraction, coupling. The internals in fluid/src
+# are tested directly.
+add_library(bad_drag_version MODULE fluid/bad_drag_version.c)
+add_library(bad_drag_nosymbol MODULE fluid/bad_drag_nosymbol.c)
+foreach(lib bad_drag_version bad_drag_nosymbol)
+  target_include_directories(${lib} PRIVATE ${PROJECT_SOURCE_DIR}/fluid/include)
+endforeach()
+pellet_test(test_fluid
+  fluid/test_drag.cpp
+  fluid/test_void_fraction.cpp)
+target_link_libraries(test_fluid PRIVATE pellet_fluid)
+target_include_directories(test_fluid PRIVATE ${PROJECT_SOURCE_DIR}/fluid/src)
+# Coupled runs of seconds of simulated time: label long (not in the sanitizer build).
+add_executable(test_fluid_long fluid/test_coupling.cpp)
+target_link_libraries(test_fluid_long PRIVATE pellet_scenarios pellet_test_support GTest::gtest_main pellet_warnings)
+gtest_discover_tests(test_fluid_long DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
+target_compile_definitions(test_fluid PRIVATE PELLET_BAD_DRAG_VERSION="$<TARGET_FILE:bad_drag_version>"
+                                              PELLET_BAD_DRAG_NOSYMBOL="$<TARGET_FILE:bad_drag_nosymbol>")
+add_dependencies(test_fluid bad_drag_version bad_drag_nosymbol)

@@ -21,6 +21,11 @@ ParticleId ParticleStore::add(const ParticleInit& p)
     id.push_back(nextId);
     material.push_back(p.material);
     flags.push_back(p.flags);
+    if (mImplicitForceEnabled) {
+        implicitForce.rate.push_back(0.0);
+        implicitForce.target.push_back({});
+        implicitForce.impulse.push_back({});
+    }
     return nextId++;
 }
 
@@ -38,6 +43,19 @@ void ParticleStore::permute(std::span<const std::uint32_t> newToOld)
     permuteColumn(id, newToOld);
     permuteColumn(material, newToOld);
     permuteColumn(flags, newToOld);
+    if (mImplicitForceEnabled) {
+        permuteColumn(implicitForce.rate, newToOld);
+        permuteColumn(implicitForce.target, newToOld);
+        permuteColumn(implicitForce.impulse, newToOld);
+    }
+}
+
+void ParticleStore::enableImplicitForce()
+{
+    mImplicitForceEnabled = true;
+    implicitForce.rate.resize(size(), 0.0);
+    implicitForce.target.resize(size());
+    implicitForce.impulse.resize(size());
 }
 
 std::vector<std::uint32_t> ParticleStore::indexById() const

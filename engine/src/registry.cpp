@@ -17,6 +17,8 @@ std::string_view kindName(PluginKind k)
         return "insert";
     case PluginKind::BodyForce:
         return "body force";
+    case PluginKind::Fluid:
+        return "fluid";
     case PluginKind::Output:
         return "output";
     case PluginKind::Checkpoint:

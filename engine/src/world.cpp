@@ -529,17 +529,36 @@ void World::computeForces()
 // ---------------------------------------------------------------------------------------------
 // Integration (velocity Verlet, translation and rotation)
 
+namespace {
+
+/// v += h F/m, with the store's implicit linear force (if enabled) taken at the new velocity:
+/// v' = (v + h F/m + h k u) / (1 + h k), whose impulse h k (u - v') m is recorded.
+inline void kick(ParticleStore& P, std::size_t i, double h, bool implicit)
+{
+    if (!implicit) {
+        P.velocity[i] += (h * P.invMass[i]) * P.force[i];
+        return;
+    }
+    auto& f = P.implicitForce;
+    const double hk = h * f.rate[i];
+    P.velocity[i] = (1.0 / (1.0 + hk)) * (P.velocity[i] + (h * P.invMass[i]) * P.force[i] + hk * f.target[i]);
+    f.impulse[i] += (hk / P.invMass[i]) * (f.target[i] - P.velocity[i]);
+}
+
+} // namespace
+
 void World::firstHalfKick(double& maxDisplacement2)
 {
     const double dt = settings.dt, h = 0.5 * settings.dt;
     auto& P = particles;
+    const bool implicit = P.hasImplicitForce();
     const auto& ref = mPairs.referencePosition;
     maxDisplacement2 = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, P.size(), kGrain), 0.0,
         [&](const tbb::blocked_range<std::size_t>& r, double m) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 if (P.flags[i] & kFlagFixed) continue;
-                P.velocity[i] += (h * P.invMass[i]) * P.force[i];
+                kick(P, i, h, implicit);
                 P.position[i] += dt * P.velocity[i];
                 P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
                 m = std::max(m, norm2(P.position[i] - ref[i]));
@@ -553,12 +572,13 @@ bool World::secondHalfKick()
 {
     const double h = 0.5 * settings.dt;
     auto& P = particles;
+    const bool implicit = P.hasImplicitForce();
     const bool finite = tbb::parallel_reduce(
         tbb::blocked_range<std::size_t>(0, P.size(), kGrain), true,
         [&](const tbb::blocked_range<std::size_t>& r, bool ok) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 if (!(P.flags[i] & kFlagFixed)) {
-                    P.velocity[i] += (h * P.invMass[i]) * P.force[i];
+                    kick(P, i, h, implicit);
                     P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
                 }
                 ok = ok && isFinite(P.velocity[i]) && isFinite(P.omega[i]) && isFinite(P.position[i]);
@@ -584,7 +604,12 @@ bool World::advance()
         profile.seconds[Profile::Neighbors] += secondsSince(t0);
     }
 
-    computeForces();
+    try {
+        computeForces();
+    } catch (const StepFailure& e) {
+        mFailure = std::string("step ") + std::to_string(step + 1) + ": " + e.what();
+        return false;
+    }
 
     t0 = Clock::now();
     const bool finite = secondHalfKick();
@@ -599,7 +624,12 @@ bool World::advance()
         return false;
     }
     t0 = Clock::now();
-    for (auto& p : plugins) p->afterStep(*this);
+    try {
+        for (auto& p : plugins) p->afterStep(*this);
+    } catch (const StepFailure& e) {
+        mFailure = "step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + e.what();
+        return false;
+    }
     profile.seconds[Profile::Plugins] += secondsSince(t0);
     return true;
 }

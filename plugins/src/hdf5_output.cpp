@@ -13,6 +13,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iomanip>
+#include <limits>
+#include <map>
+#include <set>
 #include <sstream>
 
 namespace pellet {
@@ -23,6 +26,7 @@ struct Sample {
     double time, kineticEnergy, maxOverlapRatio;
     std::uint64_t step, contacts, wallContacts;
     std::vector<WallLoad> loads;
+    std::map<std::string, double> probes;
 };
 
 struct SnapshotInfo {
@@ -120,7 +124,7 @@ private:
 
     void sample(const World& w)
     {
-        Sample s{w.time, w.kineticEnergy(), w.maxOverlapRatio(), w.step, w.touchingPairs(), 0, w.wallLoads()};
+        Sample s{w.time, w.kineticEnergy(), w.maxOverlapRatio(), w.step, w.touchingPairs(), 0, w.wallLoads(), w.probes};
         for (const auto& l : s.loads) s.wallContacts += l.contacts;
         mSeries.push_back(std::move(s));
     }
@@ -224,6 +228,28 @@ private:
         h5::write(g, "wall_normal_force", wn.data(), n, nw * 3);
         h5::write(g, "wall_tangential_force", wt.data(), n, nw * 3);
         h5::write(g, "wall_normal_magnitude", wm.data(), n, nw);
+        writeProbes(g);
+    }
+
+    /// Each probe "plugin/quantity" as timeseries/probes/plugin/quantity, NaN before it existed.
+    void writeProbes(hid_t series) const
+    {
+        std::set<std::string> names;
+        for (const auto& s : mSeries)
+            for (const auto& [k, v] : s.probes) names.insert(k);
+        if (names.empty()) return;
+        auto root = h5::createGroup(series, "probes");
+        std::map<std::string, h5::Handle> groups;
+        for (const auto& name : names) {
+            const auto slash = name.find('/');
+            const std::string group = slash == std::string::npos ? "" : name.substr(0, slash);
+            const std::string leaf = slash == std::string::npos ? name : name.substr(slash + 1);
+            if (!group.empty() && !groups.count(group)) groups.emplace(group, h5::createGroup(root, group));
+            std::vector<double> v(mSeries.size(), std::numeric_limits<double>::quiet_NaN());
+            for (std::size_t k = 0; k < mSeries.size(); ++k)
+                if (auto it = mSeries[k].probes.find(name); it != mSeries[k].probes.end()) v[k] = it->second;
+            h5::write(group.empty() ? hid_t(root) : hid_t(groups.at(group)), leaf, v);
+        }
     }
 
     void writeXdmf() const

@@ -187,19 +187,25 @@ void printInfo(bool markdown)
     else
         std::cout << "\nwalls ([[wall]] type = ...):\n";
     for (const auto& [name, f] : r.walls.all()) table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
-    const std::pair<PluginKind, const char*> kinds[] = {{PluginKind::Insertion, "[[insert]]"},
-                                                        {PluginKind::BodyForce, "[gravity]"},
-                                                        {PluginKind::Output, "[output]"},
-                                                        {PluginKind::Checkpoint, "[checkpoint]"}};
-    for (const auto& [kind, label] : kinds) {
+    struct KindDoc {
+        PluginKind kind;
+        const char* label;
+        const char* key;
+    };
+    const KindDoc kinds[] = {{PluginKind::Insertion, "[[insert]]", "type"},
+                             {PluginKind::BodyForce, "[gravity]", "type"},
+                             {PluginKind::Fluid, "[fluid]", "model"},
+                             {PluginKind::Output, "[output]", "type"},
+                             {PluginKind::Checkpoint, "[checkpoint]", "type"}};
+    for (const auto& [kind, label, key] : kinds) {
         auto it = r.plugins.find(kind);
         if (it == r.plugins.end()) continue;
         if (markdown)
-            std::cout << "\n## `" << label << "`: " << kindName(kind) << " plugins (key `type`)\n";
+            std::cout << "\n## `" << label << "`: " << kindName(kind) << " plugins (key `" << key << "`)\n";
         else
-            std::cout << "\n" << kindName(kind) << " plugins (" << label << " type = ...):\n";
+            std::cout << "\n" << kindName(kind) << " plugins (" << label << " " << key << " = ...):\n";
         for (const auto& [name, f] : it->second.all())
-            table(markdown ? "type = \"" + name + "\"" : name, f.doc, f.params);
+            table(markdown ? std::string(key) + " = \"" + name + "\"" : name, f.doc, f.params);
     }
 }
 

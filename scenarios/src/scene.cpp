@@ -363,8 +363,9 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
         throw SceneError(s.str());
     }
 
-    const std::vector<std::string> topLevel = {"scene",   "time", "neighbors", "contact", "material",   "interaction",
-                                               "gravity", "wall", "insert",    "output",  "checkpoint", "stage"};
+    const std::vector<std::string> topLevel = {"scene",       "time",       "neighbors", "contact", "material",
+                                               "interaction", "gravity",    "wall",      "insert",  "fluid",
+                                               "output",      "checkpoint", "stage"};
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (std::find(topLevel.begin(), topLevel.end(), key) != topLevel.end()) continue;
@@ -468,11 +469,12 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     }
 
     // Plugins, in the order of their kinds: insertion, body forces, output, checkpoint.
-    auto addPlugin = [&](PluginKind kind, const toml::table& t, const std::string& label, const std::string& fallback) {
+    auto addPlugin = [&](PluginKind kind, const toml::table& t, const std::string& label, const std::string& fallback,
+                         const std::string& typeKey = "type") {
         Where w{file, label, t.source()};
         auto it = registry.plugins.find(kind);
         static const FactoryTable<Plugin> none;
-        world.plugins.push_back(build(t, it == registry.plugins.end() ? none : it->second, fallback, w, ctx));
+        world.plugins.push_back(build(t, it == registry.plugins.end() ? none : it->second, fallback, w, ctx, typeKey));
         scene.pluginKinds.push_back(kind);
     };
     const auto inserts = tableArray(root, "insert", file);
@@ -482,6 +484,7 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     }
     if (const toml::table* g = subTable(root, "gravity", file))
         addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
+    if (const toml::table* f = subTable(root, "fluid", file)) addPlugin(PluginKind::Fluid, *f, "[fluid]", "", "model");
     if (outTable) addPlugin(PluginKind::Output, *outTable, "[output]", "hdf5");
     if (const toml::table* c = subTable(root, "checkpoint", file))
         addPlugin(PluginKind::Checkpoint, *c, "[checkpoint]", "hdf5");

@@ -1,5 +1,6 @@
 #include "session.hpp"
 
+#include "pellet/fluid/register.hpp"
 #include "pellet/plugins/builtin.hpp"
 #include "pellet/plugins/checkpoint.hpp"
 
@@ -15,6 +16,7 @@ const Registry& builtinRegistry()
         Registry reg;
         registerEngineFactories(reg);
         registerBuiltinPlugins(reg);
+        fluid::registerFluidPlugins(reg);
         return reg;
     }();
     return r;

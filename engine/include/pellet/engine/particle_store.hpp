@@ -48,6 +48,18 @@ struct ParticleStore {
     std::vector<std::uint16_t> material; ///< index into the material table
     std::vector<std::uint8_t> flags;
 
+    /// An optional linear force F = (target - v) rate / invMass, integrated implicitly in both
+    /// half kicks so that it stays stable when 1/rate is shorter than dt (a fluid plugin's drag).
+    /// Its columns are empty, and the kicks unchanged, until a plugin enables it; `impulse`
+    /// accumulates the momentum it gave each particle, for the plugin to hand back to its field.
+    struct ImplicitForce {
+        std::vector<double> rate;  ///< [1/s]
+        std::vector<Vec3> target;  ///< [m/s]
+        std::vector<Vec3> impulse; ///< [N s], accumulated by the integrator
+    } implicitForce;
+    bool hasImplicitForce() const { return mImplicitForceEnabled; }
+    void enableImplicitForce();
+
     std::size_t size() const { return position.size(); }
     bool empty() const { return position.empty(); }
 
@@ -61,6 +73,9 @@ struct ParticleStore {
     std::vector<std::uint32_t> indexById() const;
 
     ParticleId nextId = 0;
+
+private:
+    bool mImplicitForceEnabled = false;
 };
 
 /// Applies a permutation to any per-particle column (new k <- old newToOld[k]).

@@ -5,6 +5,7 @@
 /// step, for example an output every so many steps or a fluid solve every k steps. The engine
 /// calls only the plugins the scene created, in the order the scene created them.
 
+#include <stdexcept>
 #include <string>
 #include <string_view>
 
@@ -19,6 +20,12 @@ enum class ForcePhase {
 };
 
 enum class RunStatus { Completed, Failed, Interrupted };
+
+/// Thrown by a plugin's addForces() or afterStep() when the state it computes is unusable (a
+/// non-finite field, say): the step fails as a blow-up does, with this message as diagnosis.
+struct StepFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 class Plugin {
 public:

@@ -57,7 +57,7 @@ private:
 };
 
 /// The plugin kinds a scene can name, each with its own table.
-enum class PluginKind { Insertion, BodyForce, Output, Checkpoint };
+enum class PluginKind { Insertion, BodyForce, Fluid, Output, Checkpoint };
 
 struct Registry {
     FactoryTable<ContactModel> contactLaws;

@@ -13,6 +13,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -58,6 +59,9 @@ public:
     std::uint64_t step = 0;
     RunState run;
     Profile profile;
+    /// Named scalars that plugins publish (a fluid's pressure drop, say) and outputs record in
+    /// their time series. Names are "plugin/quantity"; SI units.
+    std::map<std::string, double> probes;
 
     /// Prepares the contact tables, builds the neighbour list and computes the forces of the
     /// current state, so that the first step can start. Call after particles are in place.

@@ -1,0 +1,16 @@
+# The coarse fluid plugin: the only part of pellet that needs OpenVDB (build-notes P1-P3:
+# Boost by hand, TBB found before, module mode through Debian's FindOpenVDB).
+list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
+find_package(OpenVDB 10 REQUIRED)
+
+add_library(pellet_fluid STATIC
+  src/coupling.cpp
+  src/drag_registry.cpp
+  src/geometry.cpp
+  src/grid.cpp
+  src/models/plug.cpp
+  src/void_fraction.cpp)
+add_library(pellet::fluid ALIAS pellet_fluid)
+target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                               $<INSTALL_INTERFACE:include>)
+target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE OpenVDB::openvdb ${CMAKE_DL_LIBS} pellet_warnings)

@@ -1,0 +1,366 @@
+// The fluid coupling plugin (docs/fluid.md). Every DEM step it gives each particle the
+// fluid's forces: drag (semi-implicit, through the store's implicit force), pressure gradient
+// and viscous stress, and the added mass through an effective mass. Every k steps it hands
+// the particles' drag impulses to the fluid through the void-fraction weights, maps the void
+// fraction again and advances the fluid model.
+#include "pellet/fluid/register.hpp"
+
+#include "interpolate.hpp"
+#include "model.hpp"
+#include "pellet/engine/world.hpp"
+#include "pellet/fluid/drag.hpp"
+#include "void_fraction.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <optional>
+
+namespace pellet::fluid {
+
+double FluidProperties::superficialVelocity(double t) const
+{
+    if (t <= startTime) return 0.0;
+    if (rampTime <= 0.0 || t >= startTime + rampTime) return inletVelocity;
+    return inletVelocity * (t - startTime) / rampTime;
+}
+
+namespace {
+
+struct ForceSwitches {
+    bool drag = true, pressureGradient = true, viscousStress = true, addedMass = true;
+};
+
+struct CouplingSettings {
+    Region region;
+    double cellSize = 0.0;
+    VoidSettings voids;
+    bool filterLengthGiven = false;
+    int interval = 50;
+    ForceSwitches forces;
+    double addedMassCoefficient = 0.5;
+};
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+class FluidCoupling final : public Plugin {
+public:
+    FluidCoupling(CouplingSettings s, FluidProperties fluid, DragLaw law, std::unique_ptr<FluidModel> model)
+        : mSettings(std::move(s)), mFluid(fluid), mLaw(std::move(law)), mModel(std::move(model))
+    {
+    }
+    std::string_view name() const override { return "fluid"; }
+    ForcePhase forcePhase() const override { return ForcePhase::AfterContacts; }
+
+    void setup(World& w, bool /*restarting*/) override
+    {
+        auto& P = w.particles;
+        const double dmax = 2.0 * *std::max_element(P.radius.begin(), P.radius.end());
+        if (!mSettings.filterLengthGiven) mSettings.voids.filterLength = dmax;
+        if (mSettings.voids.scheme == VoidScheme::Centre && dmax > mSettings.cellSize)
+            std::cerr << "warning: [fluid] void_fraction = \"centre\" with particles (d = " << dmax
+                      << " m) larger than the cells (" << mSettings.cellSize
+                      << " m): the void fraction will clip and the bed may freeze; use \"diffusion\"\n";
+        mGrid.emplace(mSettings.region, mSettings.cellSize);
+        mVoids.emplace(*mGrid, mSettings.voids);
+        if (mSettings.forces.drag) P.enableImplicitForce();
+        if (mSettings.forces.addedMass)
+            for (std::size_t i = 0; i < P.size(); ++i)
+                if (P.invMass[i] > 0.0)
+                    P.invMass[i] =
+                        1.0 / (P.mass[i] + mSettings.addedMassCoefficient * mFluid.density * volume(P.radius[i]));
+        mVoids->map(P.position, P.radius);
+        mEpsPrevious = mEpsCurrent = mVoids->voidFraction();
+        mModel->initialize(*mGrid, mFluid, w.time, mFields);
+        prepareSampling();
+        mLastFluidStep = w.step;
+        publish(w, ModelReport{0.0, mFluid.superficialVelocity(w.time), 0});
+    }
+
+    void addForces(World& w) override
+    {
+        auto& P = w.particles;
+        const std::size_t n = P.size();
+        const double alpha = std::min(1.0, double(w.step - mLastFluidStep) / mSettings.interval);
+        mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
+        mSlipTarget.resize(n);
+        for (std::size_t i = 0; i < n; ++i) {
+            const Stencil s = trilinear(*mGrid, P.position[i]);
+            mD[i] = 2.0 * P.radius[i];
+            if (s.count == 0) { // outside the fluid region: no fluid force
+                mEpsP[i] = 1.0, mRe[i] = 1e-12, mSlipTarget[i] = P.velocity[i];
+                continue;
+            }
+            const double eps = (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * sample(s, mEpsCurrent);
+            const Vec3 u = sample(s, mFields.velocity);
+            mEpsP[i] = eps;
+            mRe[i] = std::max(1e-12, mFluid.density * mD[i] * eps * norm(u - P.velocity[i]) / mFluid.viscosity);
+            mSlipTarget[i] = u;
+            const double v = volume(P.radius[i]);
+            if (mSettings.forces.pressureGradient) P.force[i] -= v * sample(s, mSampledPressureGradient);
+            if (mSettings.forces.viscousStress) P.force[i] += v * sample(s, mSampledViscousStress);
+        }
+        if (!mSettings.forces.drag) return;
+        const pellet_drag_batch batch{
+            n, mEpsP.data(), mRe.data(), mD.data(), mFluid.density, mFluid.viscosity, mFhat.data()};
+        mLaw.evaluate(&batch);
+        auto& F = P.implicitForce;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (!std::isfinite(mFhat[i]) || mFhat[i] < 0.0)
+                throw StepFailure("drag law '" + mLaw.name + "' returned " + std::to_string(mFhat[i]) +
+                                  " at eps = " + std::to_string(mEpsP[i]) + ", Re = " + std::to_string(mRe[i]));
+            // F_d = 3 pi mu d eps Fhat (u - v) (model A), as a rate on the effective mass.
+            const double k = 3.0 * std::numbers::pi * mFluid.viscosity * mD[i] * mEpsP[i] * mFhat[i];
+            F.rate[i] = k * P.invMass[i];
+            F.target[i] = mSlipTarget[i];
+        }
+    }
+
+    void afterStep(World& w) override
+    {
+        if (w.step - mLastFluidStep < std::uint64_t(mSettings.interval)) return;
+        auto& P = w.particles;
+        const double interval = double(w.step - mLastFluidStep) * w.settings.dt;
+        auto t0 = Clock::now();
+        // The drag the fluid gave each particle over the interval, spread with the weights of
+        // the last map: the cells' sum is the particles' sum, to round-off.
+        mMeanDrag.assign(P.size(), Vec3{});
+        if (P.hasImplicitForce())
+            for (std::size_t i = 0; i < P.size(); ++i) {
+                mMeanDrag[i] = (1.0 / interval) * P.implicitForce.impulse[i];
+                P.implicitForce.impulse[i] = {};
+            }
+        mVoids->spread(mMeanDrag, mCellDrag);
+        mSeconds.exchange += since(t0);
+
+        t0 = Clock::now();
+        mVoids->map(P.position, P.radius);
+        mEpsPrevious.swap(mEpsCurrent);
+        mEpsCurrent = mVoids->voidFraction();
+        mSeconds.voidFraction += since(t0);
+        if (mVoids->clippedCells() > 0) {
+            ++mClipEvents;
+            if (mClipEvents == 1 || mClipEvents % 1000 == 0)
+                std::cerr << "warning: [fluid] t = " << w.time << " s: " << mVoids->clippedCells()
+                          << " cells below min_void_fraction = " << mSettings.voids.minVoidFraction << " were clipped ("
+                          << mClipEvents << " fluid steps so far)\n";
+        }
+
+        t0 = Clock::now();
+        const ModelReport report =
+            mModel->advance(*mGrid, mFluid, w.time - interval, interval, {&mEpsCurrent, &mCellDrag}, mFields);
+        mSeconds.model += since(t0);
+        for (std::size_t c = 0; c < mGrid->size(); ++c)
+            if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
+                throw StepFailure("the " + mModel->name() + " fluid model produced a non-finite field in cell " +
+                                  std::to_string(c) + " at z = " + std::to_string(mGrid->center(c).z) + " m");
+        prepareSampling();
+        mLastFluidStep = w.step;
+        ++mFluidSteps;
+        publish(w, report);
+    }
+
+    void finish(World& w, RunStatus) override
+    {
+        if (mFluidSteps == 0) return;
+        w.probes["fluid/seconds_void_fraction"] = mSeconds.voidFraction;
+        w.probes["fluid/seconds_model"] = mSeconds.model;
+        w.probes["fluid/seconds_exchange"] = mSeconds.exchange;
+    }
+
+private:
+    static double volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+    /// The fields whose forces the fluid's equations balance through eps (pressure gradient,
+    /// viscous stress) are sampled through the adjoint of the deposit, so that the particles'
+    /// share and the fluid's add up (docs/fluid.md, "Coupling").
+    void prepareSampling()
+    {
+        auto t0 = Clock::now();
+        mSampledPressureGradient = mFields.pressureGradient;
+        mVoids->adjoint(mSampledPressureGradient);
+        mSampledViscousStress = mFields.viscousStress;
+        if (mSettings.forces.viscousStress && hasNonZero(mSampledViscousStress)) mVoids->adjoint(mSampledViscousStress);
+        mSeconds.exchange += since(t0);
+    }
+    static bool hasNonZero(const std::vector<Vec3>& f)
+    {
+        return std::any_of(f.begin(), f.end(), [](const Vec3& v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0; });
+    }
+
+    void publish(World& w, const ModelReport& r) const
+    {
+        double minEps = 1.0, dragParticles = 0.0, dragCells = 0.0;
+        for (double e : mEpsCurrent) minEps = std::min(minEps, e);
+        for (const auto& f : mMeanDrag) dragParticles += f.z;
+        for (const auto& f : mCellDrag) dragCells += f.z;
+        w.probes["fluid/pressure_drop"] = r.pressureDrop;
+        w.probes["fluid/superficial_velocity"] = r.superficialVelocity;
+        w.probes["fluid/min_void_fraction"] = minEps;
+        w.probes["fluid/clipped_cells"] = double(mVoids->clippedCells());
+        w.probes["fluid/drag_on_particles_z"] = dragParticles;
+        w.probes["fluid/drag_from_cells_z"] = dragCells;
+        w.probes["fluid/cells"] = double(mGrid->size());
+    }
+
+    CouplingSettings mSettings;
+    FluidProperties mFluid;
+    DragLaw mLaw;
+    std::unique_ptr<FluidModel> mModel;
+    std::optional<Grid> mGrid;
+    std::optional<VoidFraction> mVoids;
+    CellFields mFields;
+    std::vector<double> mEpsPrevious, mEpsCurrent;
+    std::vector<double> mEpsP, mRe, mD, mFhat;
+    std::vector<Vec3> mSlipTarget, mMeanDrag, mCellDrag, mSampledPressureGradient, mSampledViscousStress;
+    std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
+    struct {
+        double voidFraction = 0, model = 0, exchange = 0;
+    } mSeconds;
+};
+
+ParamSpec optional(ParamSpec p)
+{
+    p.optional = true;
+    return p;
+}
+
+ParamSpec forcesParam()
+{
+    ParamSpec p;
+    p.key = "forces";
+    p.type = ParamType::StringList;
+    p.doc = "fluid forces on the particles, any of: drag, pressure_gradient, viscous_stress, added_mass";
+    p.fallback = ParamValue(std::vector<std::string>{"drag", "pressure_gradient", "viscous_stress", "added_mass"});
+    return p;
+}
+
+std::vector<ParamSpec> couplingParams()
+{
+    std::vector<std::string> laws = dragLawNames();
+    return {
+        realParam("density", "kg/m^3", "fluid density", 1000.0, 0.0, 1e5, true),
+        realParam("viscosity", "Pa s", "fluid dynamic viscosity", 1e-3, 0.0, 1e3, true),
+        vectorParam("gravity", "m/s^2", "gravity as the fluid feels it (give the same as [gravity])",
+                    Vec3{0.0, 0.0, -9.81}),
+        realParam("inlet_velocity", "m/s", "superficial velocity U at the inlet (bottom) after the ramp", 0.0, 0.0,
+                  100.0),
+        realParam("start_time", "s", "the inflow is zero until this time", 0.0, 0.0),
+        realParam("ramp_time", "s", "then rises linearly to inlet_velocity over this time", 0.8, 0.0),
+        stringParam("region", "shape of the fluid region, axis along z", "cylinder", {"cylinder", "box"}),
+        vectorParam("center", "m", "cylinder: a point on the axis (its z is ignored)", Vec3{}),
+        optional(realParam("radius", "m", "cylinder: radius of the fluid region (the pipe's inner radius)",
+                           std::nullopt, 0.0, 1e3, true)),
+        optional(vectorParam("box_min", "m", "box: low corner (x, y, z)", std::nullopt)),
+        optional(vectorParam("box_max", "m", "box: high corner (x, y, z)", std::nullopt)),
+        optional(realParam("bottom", "m", "cylinder: z of the inlet", std::nullopt)),
+        optional(realParam("top", "m", "cylinder: z of the outlet", std::nullopt)),
+        realParam("cell_size", "m", "edge of the cubic cells (typically d/3 to d/2)", std::nullopt, 0.0, 1e3, true),
+        stringParam("void_fraction", "void-fraction scheme (docs/fluid.md)", "diffusion", voidSchemeNames()),
+        stringParam("deposit",
+                    "diffusion: how each sphere is put on the cells before the filter: \"exact\" "
+                    "overlaps or \"divided\" into 29 sub-volumes (faster; docs/fluid.md gives the cost in accuracy)",
+                    "exact", {"exact", "divided"}),
+        optional(realParam("filter_length", "m",
+                           "diffusion: filter bandwidth b (D T = b^2/4); default one (largest) particle diameter",
+                           std::nullopt, 0.0, 1e3)),
+        intParam("filter_steps", "diffusion: backward-Euler steps of the filter", 2, 1, 100),
+        realParam("big_particle_factor", "-", "big_particle: radius of the spreading sphere over the particle's", 2.0,
+                  1.0, 10.0),
+        realParam("min_void_fraction", "-", "void fractions below this are clipped, with a warning", 0.1, 0.0, 0.9,
+                  true),
+        stringParam("drag", "built-in drag law", "gidaspow", laws),
+        stringParam("drag_library", "a shared library with a user's drag law (overrides drag; docs/fluid.md)", ""),
+        intParam("coupling_interval", "DEM steps per fluid step", 50, 1, 100000),
+        forcesParam(),
+        realParam("added_mass_coefficient", "-", "C_a of the added mass C_a rho_f V_p", 0.5, 0.0, 10.0),
+    };
+}
+
+std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, std::unique_ptr<FluidModel> model)
+{
+    CouplingSettings s;
+    if (p.string("region") == "cylinder") {
+        s.region.shape = Region::Shape::Cylinder;
+        for (const char* key : {"radius", "bottom", "top"})
+            if (!p.given(key)) throw ParamError(key, std::string("a cylinder region needs '") + key + "'");
+        s.region.centerX = p.vector("center").x, s.region.centerY = p.vector("center").y;
+        s.region.radius = p.real("radius");
+        s.region.zMin = p.real("bottom"), s.region.zMax = p.real("top");
+        if (!(s.region.zMax > s.region.zMin)) throw ParamError("top", "top must be above bottom");
+    } else {
+        for (const char* key : {"box_min", "box_max"})
+            if (!p.given(key)) throw ParamError(key, std::string("a box region needs '") + key + "'");
+        s.region.shape = Region::Shape::Box;
+        s.region.boxMin = p.vector("box_min"), s.region.boxMax = p.vector("box_max");
+        s.region.zMin = s.region.boxMin.z, s.region.zMax = s.region.boxMax.z;
+        for (int d = 0; d < 3; ++d)
+            if (!(s.region.boxMax[d] > s.region.boxMin[d])) throw ParamError("box_max", "box_max must exceed box_min");
+    }
+    s.cellSize = p.real("cell_size");
+    const double span = s.region.shape == Region::Shape::Cylinder
+                            ? 2.0 * s.region.radius
+                            : std::min(s.region.boxMax.x - s.region.boxMin.x, s.region.boxMax.y - s.region.boxMin.y);
+    if (s.cellSize > span) throw ParamError("cell_size", "cells larger than the region's width");
+    const double cells = (s.region.zMax - s.region.zMin) / s.cellSize * std::pow(span / s.cellSize, 2);
+    if (cells > 5e7)
+        throw ParamError("cell_size", "would give about " + std::to_string(long(cells)) + " cells (limit 5e7)");
+    s.voids.scheme = parseVoidScheme(p.string("void_fraction"));
+    s.voids.exactDeposit = p.string("deposit") == "exact";
+    s.filterLengthGiven = p.given("filter_length");
+    if (s.filterLengthGiven) s.voids.filterLength = p.real("filter_length");
+    s.voids.filterSteps = int(p.integer("filter_steps"));
+    s.voids.bigParticleFactor = p.real("big_particle_factor");
+    s.voids.minVoidFraction = p.real("min_void_fraction");
+    s.interval = int(p.integer("coupling_interval"));
+    s.addedMassCoefficient = p.real("added_mass_coefficient");
+    s.forces = {false, false, false, false};
+    for (const auto& f : p.get<std::vector<std::string>>("forces")) {
+        if (f == "drag")
+            s.forces.drag = true;
+        else if (f == "pressure_gradient")
+            s.forces.pressureGradient = true;
+        else if (f == "viscous_stress")
+            s.forces.viscousStress = true;
+        else if (f == "added_mass")
+            s.forces.addedMass = true;
+        else
+            throw ParamError("forces",
+                             "unknown force '" + f + "'; allowed: drag, pressure_gradient, viscous_stress, added_mass");
+    }
+
+    FluidProperties fluid;
+    fluid.density = p.real("density"), fluid.viscosity = p.real("viscosity"), fluid.gravity = p.vector("gravity");
+    fluid.inletVelocity = p.real("inlet_velocity"), fluid.startTime = p.real("start_time"),
+    fluid.rampTime = p.real("ramp_time");
+
+    DragLaw law;
+    if (!p.string("drag_library").empty()) {
+        std::filesystem::path lib = p.string("drag_library");
+        if (lib.is_relative()) lib = ctx.sceneDir / lib;
+        try {
+            law = loadDragLibrary(lib);
+        } catch (const std::runtime_error& e) {
+            throw ParamError("drag_library", e.what());
+        }
+    } else {
+        law = *findDragLaw(p.string("drag"));
+    }
+    return std::make_unique<FluidCoupling>(std::move(s), fluid, std::move(law), std::move(model));
+}
+
+} // namespace
+
+void registerFluidPlugins(Registry& r)
+{
+    auto& table = r.plugins[PluginKind::Fluid];
+    table.add({"plug",
+               "prescribed plug flow: U(t)/eps along the axis, pressure gradient from each layer's momentum balance",
+               couplingParams(),
+               [](const Params& p, const BuildContext& ctx) { return makeCoupling(p, ctx, makePlugModel()); }});
+}
+
+} // namespace pellet::fluid

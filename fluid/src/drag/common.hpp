@@ -1,0 +1,18 @@
+#pragma once
+// Shared pieces of the built-in drag laws (docs/fluid.md, "Drag laws"; formulas from
+// ../shared/docs/verification.md §3, each cross-checked there against public codes).
+#include <cmath>
+
+namespace pellet::fluid::drag {
+
+/// Dallavalle's drag coefficient, used by Di Felice and Rong.
+inline double dallavalle(double re)
+{
+    const double a = 0.63 + 4.8 / std::sqrt(re);
+    return a * a;
+}
+
+/// C_D Re / 24 of an isolated sphere (Schiller-Naumann), with C_D = 0.44 from Re = 1000 on.
+inline double isolatedSphere(double re) { return re < 1000.0 ? 1.0 + 0.15 * std::pow(re, 0.687) : 0.44 * re / 24.0; }
+
+} // namespace pellet::fluid::drag

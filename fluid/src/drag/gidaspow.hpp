@@ -1,0 +1,12 @@
+#pragma once
+#include "ergun.hpp"
+#include "wen_yu.hpp"
+namespace pellet::fluid::drag {
+/// Gidaspow (1994): Ergun below eps = 0.8, Wen-Yu from 0.8 on (the reference study's law).
+struct Gidaspow {
+    static constexpr const char* name = "gidaspow";
+    static constexpr const char* doc =
+        "Ergun for eps < 0.8, Wen-Yu above; Gidaspow, Multiphase Flow and Fluidization (1994)";
+    static double fhat(double eps, double re) { return eps < 0.8 ? Ergun::fhat(eps, re) : WenYu::fhat(eps, re); }
+};
+} // namespace pellet::fluid::drag

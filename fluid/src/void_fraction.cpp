@@ -1,0 +1,275 @@
+#include "void_fraction.hpp"
+
+#include "geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace pellet::fluid {
+
+namespace {
+
+const std::vector<std::pair<std::string, VoidScheme>> kSchemes = {{"diffusion", VoidScheme::Diffusion},
+                                                                  {"centre", VoidScheme::Centre},
+                                                                  {"divided", VoidScheme::Divided},
+                                                                  {"big_particle", VoidScheme::BigParticle}};
+
+/// N = 1 + shells * perShell points of the unit sphere, each standing for 1/N of its volume:
+/// a central ball, then shells of equal volume with points at their volume-centroid radius on
+/// Fibonacci directions (rotated from shell to shell).
+std::vector<Vec3> equalVolumePoints(int shells, int perShell)
+{
+    const int n = 1 + shells * perShell;
+    std::vector<Vec3> pts{{0.0, 0.0, 0.0}};
+    const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
+    for (int s = 0; s < shells; ++s) {
+        const double in3 = double(1 + s * perShell) / n, out3 = double(1 + (s + 1) * perShell) / n;
+        const double rho = std::cbrt(0.5 * (in3 + out3));
+        for (int k = 0; k < perShell; ++k) {
+            const double z = 1.0 - (2.0 * k + 1.0) / perShell;
+            const double rxy = std::sqrt(1.0 - z * z), phi = golden * k + s * 0.5 * golden;
+            pts.push_back({rho * rxy * std::cos(phi), rho * rxy * std::sin(phi), rho * z});
+        }
+    }
+    return pts;
+}
+
+} // namespace
+
+VoidScheme parseVoidScheme(const std::string& name)
+{
+    for (const auto& [n, s] : kSchemes)
+        if (n == name) return s;
+    throw std::invalid_argument("unknown void-fraction scheme '" + name + "'");
+}
+
+std::vector<std::string> voidSchemeNames()
+{
+    std::vector<std::string> out;
+    for (const auto& [n, s] : kSchemes) out.push_back(n);
+    return out;
+}
+
+VoidFraction::VoidFraction(const Grid& grid, const VoidSettings& settings) : mGrid(grid), mSettings(settings)
+{
+    if (settings.scheme == VoidScheme::Divided || (settings.scheme == VoidScheme::Diffusion && !settings.exactDeposit))
+        mUnitPoints = equalVolumePoints(2, 14); // 29, as CFDEM's
+    if (settings.scheme == VoidScheme::BigParticle) mUnitPoints = equalVolumePoints(4, 32);
+    const std::size_t n = grid.size();
+    mSolid.assign(n, 0.0);
+    mEps.assign(n, 1.0);
+}
+
+void VoidFraction::depositParticle(const Vec3& x, double r)
+{
+    const Grid& g = mGrid;
+    const std::size_t first = mDeposit.cell.size();
+    auto add = [&](std::int32_t c, double w) {
+        if (c < 0 || w <= 0.0) return;
+        mDeposit.cell.push_back(c);
+        mDeposit.weight.push_back(w);
+    };
+    VoidScheme scheme = mSettings.scheme;
+    if (scheme == VoidScheme::Diffusion && !mSettings.exactDeposit) scheme = VoidScheme::Divided;
+    switch (scheme) {
+    case VoidScheme::Centre: {
+        const auto q = g.cellOf(x);
+        add(g.find(q[0], q[1], q[2]), 1.0);
+        break;
+    }
+    case VoidScheme::Divided:
+    case VoidScheme::BigParticle: {
+        const double R = mSettings.scheme == VoidScheme::BigParticle ? r * mSettings.bigParticleFactor : r;
+        for (const auto& u : mUnitPoints) {
+            const auto q = g.cellOf(x + R * u);
+            add(g.find(q[0], q[1], q[2]), 1.0);
+        }
+        break;
+    }
+    case VoidScheme::Diffusion: {
+        const double h = g.cellSize();
+        const auto lo = g.cellOf(x - Vec3{r, r, r}), hi = g.cellOf(x + Vec3{r, r, r});
+        for (int i = lo[0]; i <= hi[0]; ++i)
+            for (int j = lo[1]; j <= hi[1]; ++j)
+                for (int k = lo[2]; k <= hi[2]; ++k) {
+                    const std::int32_t c = g.find(i, j, k);
+                    if (c < 0) continue;
+                    const Vec3 a = g.cellLow({i, j, k}), b = a + Vec3{h, h, h};
+                    add(c, sphereBoxVolume(x, r, a, b));
+                }
+        break;
+    }
+    }
+    // Normalise: volume that would fall outside the fluid region (a sphere pressed into the
+    // wall, a sub-point beyond it) goes to the particle's other cells in proportion.
+    double sum = 0.0;
+    for (std::size_t k = first; k < mDeposit.weight.size(); ++k) sum += mDeposit.weight[k];
+    if (sum <= 0.0) {
+        // Entirely outside the grid (above the outlet, say): the particle does not couple.
+        mDeposit.cell.resize(first);
+        mDeposit.weight.resize(first);
+    } else {
+        for (std::size_t k = first; k < mDeposit.weight.size(); ++k) mDeposit.weight[k] /= sum;
+    }
+    mDeposit.start.push_back(std::uint32_t(mDeposit.cell.size()));
+}
+
+void VoidFraction::map(std::span<const Vec3> position, std::span<const double> radius)
+{
+    mDeposit.start.assign(1, 0);
+    mDeposit.cell.clear();
+    mDeposit.weight.clear();
+    std::fill(mSolid.begin(), mSolid.end(), 0.0);
+    for (std::size_t p = 0; p < position.size(); ++p) {
+        depositParticle(position[p], radius[p]);
+        const double v = 4.0 / 3.0 * std::numbers::pi * radius[p] * radius[p] * radius[p];
+        for (std::uint32_t k = mDeposit.start[p]; k < mDeposit.start[p + 1]; ++k)
+            mSolid[std::size_t(mDeposit.cell[k])] += v * mDeposit.weight[k];
+    }
+    if (mSettings.scheme == VoidScheme::Diffusion) filter(mSolid, mWarmVolume);
+    mClipped = 0;
+    for (std::size_t c = 0; c < mSolid.size(); ++c) {
+        const double eps = 1.0 - mSolid[c] / mGrid.openVolume(c);
+        if (eps < mSettings.minVoidFraction) ++mClipped;
+        mEps[c] = std::max(eps, mSettings.minVoidFraction);
+    }
+}
+
+void VoidFraction::spread(std::span<const Vec3> perParticle, std::vector<Vec3>& perCell)
+{
+    perCell.assign(mGrid.size(), Vec3{});
+    for (std::size_t p = 0; p + 1 < mDeposit.start.size() && p < perParticle.size(); ++p)
+        for (std::uint32_t k = mDeposit.start[p]; k < mDeposit.start[p + 1]; ++k)
+            perCell[std::size_t(mDeposit.cell[k])] += mDeposit.weight[k] * perParticle[p];
+    if (mSettings.scheme == VoidScheme::Diffusion) filter(perCell, mWarmMomentum);
+}
+
+void VoidFraction::adjoint(std::vector<Vec3>& field)
+{
+    if (mSettings.scheme != VoidScheme::Diffusion) return;
+    // One filter step maps amounts a -> V A^-1 a; its transpose maps a field g -> A^-1 V g,
+    // which is the same step applied to the amount V g, divided by V.
+    for (std::size_t c = 0; c < field.size(); ++c) field[c] = mGrid.openVolume(c) * field[c];
+    filter(field, mWarmField);
+    for (std::size_t c = 0; c < field.size(); ++c) field[c] = (1.0 / mGrid.openVolume(c)) * field[c];
+}
+
+namespace {
+
+// Component-wise arithmetic, so that one conjugate-gradient loop filters a scalar or the
+// three components of a vector in lockstep (each component its own CG coefficients).
+inline double mul(double a, double b) { return a * b; }
+inline Vec3 mul(const Vec3& a, const Vec3& b) { return {a.x * b.x, a.y * b.y, a.z * b.z}; }
+inline double ratio(double a, double b) { return b != 0.0 ? a / b : 0.0; }
+inline Vec3 ratio(const Vec3& a, const Vec3& b) { return {ratio(a.x, b.x), ratio(a.y, b.y), ratio(a.z, b.z)}; }
+inline double largest(double a) { return std::abs(a); }
+inline double largest(const Vec3& a) { return std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}); }
+
+} // namespace
+
+/// Implicit diffusion of an amount per cell (volume or momentum): filterSteps backward-Euler
+/// steps of dc/dt = D lap c with D T = b^2/4, zero flux through walls, inlet and outlet. The
+/// solve is restricted to the layers within 4 b of any deposit (the filter's kernel decays as
+/// exp(-2 sqrt(steps) z/b), to about 1e-7 there), a window with zero-flux ends. The operator
+/// conserves the total; the solver's residual is removed by a uniform shift of the
+/// concentration in the window, so the total is conserved to round-off.
+template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T>& guess)
+{
+    const Grid& g = mGrid;
+    const double b = mSettings.filterLength;
+    if (b <= 0.0 || g.size() == 0 || mDeposit.cell.empty()) return;
+    const double h = g.cellSize();
+    const double kappa = b * b / (4.0 * mSettings.filterSteps); // D dT per step [m^2]
+
+    // The window of layers: cells are stored layer by layer, so it is an index range.
+    int l0 = g.layers(), l1 = -1;
+    for (auto c : mDeposit.cell) l0 = std::min(l0, g.layer(std::size_t(c))), l1 = std::max(l1, g.layer(std::size_t(c)));
+    const int margin = int(std::ceil(4.0 * b / h));
+    l0 = std::max(0, l0 - margin), l1 = std::min(g.layers() - 1, l1 + margin);
+    const std::size_t c0 = std::size_t(l0) * g.cellsPerLayer(), n = std::size_t(l1 - l0 + 1) * g.cellsPerLayer();
+
+    // The matrix V + kappa L of the window in CSR (off-diagonals only; the diagonal apart).
+    mDiag.assign(n, 0.0);
+    mOffset.assign(n + 1, 0);
+    mColumn.clear();
+    mValue.clear();
+    for (std::size_t c = 0; c < n; ++c) {
+        double d = g.openVolume(c0 + c);
+        for (int f = 0; f < 6; ++f) {
+            const std::int64_t nb = g.neighbors(c0 + c)[std::size_t(f)] - std::int64_t(c0);
+            if (nb < 0 || nb >= std::int64_t(n)) continue;
+            const double a = kappa * g.faceFraction(c0 + c, f) * h; // kappa A_f / h
+            d += a;
+            mColumn.push_back(std::uint32_t(nb));
+            mValue.push_back(a);
+        }
+        mDiag[c] = d;
+        mOffset[c + 1] = std::uint32_t(mColumn.size());
+    }
+    auto apply = [&](const std::vector<T>& x, std::vector<T>& y) {
+        for (std::size_t c = 0; c < n; ++c) {
+            T s = mDiag[c] * x[c];
+            for (std::uint32_t k = mOffset[c]; k < mOffset[c + 1]; ++k) s -= mValue[k] * x[mColumn[k]];
+            y[c] = s;
+        }
+    };
+
+    T total{};
+    std::vector<T> conc(n), r(n), z(n), p(n), ap(n), rhs(n);
+    for (std::size_t c = 0; c < n; ++c) {
+        total += amount[c0 + c];
+        conc[c] = (1.0 / g.openVolume(c0 + c)) * amount[c0 + c];
+    }
+    const bool warmStart = guess.first == c0 && guess.count == n && int(guess.steps.size()) == mSettings.filterSteps;
+    guess.steps.resize(std::size_t(mSettings.filterSteps));
+    for (int step = 0; step < mSettings.filterSteps; ++step) {
+        // Jacobi-preconditioned conjugate gradients from the last fluid step's solution.
+        for (std::size_t c = 0; c < n; ++c) rhs[c] = g.openVolume(c0 + c) * conc[c];
+        auto& last = guess.steps[std::size_t(step)];
+        if (warmStart) conc = last;
+        apply(conc, ap);
+        T rz{};
+        double bmax = 0.0;
+        for (std::size_t c = 0; c < n; ++c) {
+            r[c] = rhs[c] - ap[c];
+            z[c] = (1.0 / mDiag[c]) * r[c];
+            p[c] = z[c];
+            rz += mul(r[c], z[c]);
+            bmax = std::max(bmax, largest(rhs[c]));
+        }
+        const double tol = mSettings.filterTolerance * bmax;
+        for (int it = 0; it < 1000; ++it) {
+            double rmax = 0.0;
+            for (std::size_t c = 0; c < n; ++c) rmax = std::max(rmax, largest(r[c]));
+            if (rmax <= tol) break;
+            apply(p, ap);
+            T pAp{};
+            for (std::size_t c = 0; c < n; ++c) pAp += mul(p[c], ap[c]);
+            const T alpha = ratio(rz, pAp);
+            T rzNew{};
+            for (std::size_t c = 0; c < n; ++c) {
+                conc[c] += mul(alpha, p[c]);
+                r[c] -= mul(alpha, ap[c]);
+                z[c] = (1.0 / mDiag[c]) * r[c];
+                rzNew += mul(r[c], z[c]);
+            }
+            const T beta = ratio(rzNew, rz);
+            rz = rzNew;
+            for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + mul(beta, p[c]);
+        }
+        last = conc;
+    }
+    guess.first = c0, guess.count = n;
+    T after{};
+    double volume = 0.0;
+    for (std::size_t c = 0; c < n; ++c) {
+        after += g.openVolume(c0 + c) * conc[c];
+        volume += g.openVolume(c0 + c);
+    }
+    const T shift = (1.0 / volume) * (total - after);
+    for (std::size_t c = 0; c < n; ++c) amount[c0 + c] = g.openVolume(c0 + c) * (conc[c] + shift);
+}
+
+} // namespace pellet::fluid

@@ -1,0 +1,84 @@
+#pragma once
+// Particles to grid: the void fraction and, through the same weights and the same filter,
+// the momentum the particles exchange with the fluid (docs/fluid.md, "Void fraction").
+#include "pellet/engine/vec3.hpp"
+#include "pellet/fluid/grid.hpp"
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace pellet::fluid {
+
+enum class VoidScheme { Diffusion, Centre, Divided, BigParticle };
+VoidScheme parseVoidScheme(const std::string& name);
+std::vector<std::string> voidSchemeNames();
+
+struct VoidSettings {
+    VoidScheme scheme = VoidScheme::Diffusion;
+    bool exactDeposit = true;       ///< diffusion: exact sphere-cell overlaps, else the 29 sub-volumes
+    double filterLength = 0.0;      ///< diffusion bandwidth b [m], D T = b^2 / 4 (Sun & Xiao 2015)
+    int filterSteps = 2;            ///< backward-Euler steps of the filter
+    double filterTolerance = 1e-6;  ///< residual of each filter solve, relative to the largest right-hand side
+    double bigParticleFactor = 2.0; ///< enlargement of the big-particle sphere's radius
+    double minVoidFraction = 0.2;   ///< clipping floor (a logged safety net)
+};
+
+/// Each particle's volume split over cells: weights of particle p are w[start[p]..start[p+1]),
+/// they sum to 1 (before the filter).
+struct Deposit {
+    std::vector<std::uint32_t> start;
+    std::vector<std::int32_t> cell;
+    std::vector<double> weight;
+};
+
+class VoidFraction {
+public:
+    VoidFraction(const Grid& grid, const VoidSettings& settings);
+
+    /// Maps the particles; afterwards voidFraction() holds eps per cell (clipped at the
+    /// floor) and clippedCells() how many cells were clipped this time.
+    void map(std::span<const Vec3> position, std::span<const double> radius);
+    const std::vector<double>& voidFraction() const { return mEps; }
+    /// Solid volume per cell after the filter, unclipped [m^3]; sums to the particles' volume.
+    const std::vector<double>& solidVolume() const { return mSolid; }
+    std::size_t clippedCells() const { return mClipped; }
+    const Deposit& deposit() const { return mDeposit; }
+
+    /// Spreads one vector per particle (a force) over cells with the same weights and filter
+    /// as the volume; the cell sum equals the particle sum to round-off.
+    void spread(std::span<const Vec3> perParticle, std::vector<Vec3>& perCell);
+
+    /// The adjoint of spread(): a per-cell field as the particles should sample it, so that
+    /// sum_p V_p field(x_p) equals sum_c (solid volume)_c field_c and a force taken through a
+    /// field (the pressure gradient) balances the fluid's share exactly (docs/fluid.md). The
+    /// identity for the unfiltered schemes; for "diffusion", the filter applied to the field
+    /// as a concentration (the filter's transpose).
+    void adjoint(std::vector<Vec3>& field);
+
+private:
+    void depositParticle(const Vec3& x, double r);
+    template <class T> struct WarmStart;
+    template <class T> void filter(std::vector<T>& amount, WarmStart<T>& guess);
+
+    const Grid& mGrid;
+    VoidSettings mSettings;
+    std::vector<Vec3> mUnitPoints; // equal-volume points of the unit sphere (divided, big)
+    Deposit mDeposit;
+    std::vector<double> mSolid, mEps;
+    std::size_t mClipped = 0;
+    // Each filter step's last solution, the next solve's first guess (the bed moves little
+    // between fluid steps): one set for the volume, one for the momentum.
+    template <class T> struct WarmStart {
+        std::size_t first = 0, count = 0;
+        std::vector<std::vector<T>> steps;
+    };
+    WarmStart<double> mWarmVolume;
+    WarmStart<Vec3> mWarmMomentum, mWarmField;
+    // The filter's matrix diag(V) + kappa L over its window, in CSR.
+    std::vector<double> mDiag, mValue;
+    std::vector<std::uint32_t> mOffset, mColumn;
+};
+
+} // namespace pellet::fluid

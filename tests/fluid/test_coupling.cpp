@@ -1,0 +1,122 @@
+// Coupled runs through the scene loader: a single sphere settling at the Schiller-Naumann
+// terminal velocity (verification.md §2.1), a fluidized bed whose pressure drop carries its
+// buoyant weight (§2.2), and the momentum exchange cancelling to round-off.
+#include "scene.hpp"
+#include "session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+using namespace pellet;
+
+namespace {
+
+constexpr double pi = std::numbers::pi;
+
+Scene load(const std::string& text)
+{
+    Scene s = loadSceneText(text, "test.toml", builtinRegistry());
+    prepareScene(s, false);
+    return s;
+}
+
+const char* kMaterials = R"(
+[contact]
+law = "hertz_mindlin"
+[[material]]
+name = "glass"
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+density = 2330
+[[interaction]]
+materials = ["glass", "glass"]
+restitution = 0.1
+friction = 0.05
+[gravity]
+acceleration = [0, 0, -9.81]
+)";
+
+} // namespace
+
+TEST(FluidCoupling, SingleSphereReachesTheSchillerNaumannTerminalVelocity)
+{
+    // verification.md §2.1: d = 5.88 mm, 2330 kg/m^3 in water, U_t = 0.4822 m/s (Re_t = 2835,
+    // C_D = 0.44). A wide box (10 d), fluid at rest, filter of 3 d so that eps ~ 1 at the sphere.
+    const std::string text = std::string(kMaterials) + R"(
+[[insert]]
+type = "particle"
+material = "glass"
+position = [0.0, 0.0, 0.55]
+radius = 2.94e-3
+[fluid]
+model = "plug"
+drag = "schiller_naumann"
+region = "box"
+box_min = [-0.03, -0.03, 0.0]
+box_max = [0.03, 0.03, 0.6]
+cell_size = 5e-3
+filter_length = 0.018
+forces = ["drag", "pressure_gradient"]
+coupling_interval = 25
+[[stage]]
+duration = 0.9
+)";
+    Scene s = load(text);
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    const double v = -w.particles.velocity[0].z;
+    EXPECT_NEAR(v, 0.4822, 0.02 * 0.4822) << "settling speed " << v << " m/s";
+    std::cout << "settling speed " << v << " m/s, eps at the sphere ~ " << w.probes["fluid/min_void_fraction"] << "\n";
+}
+
+namespace {
+
+/// The reference scene with a shorter protocol and the divided deposit (the test's speed).
+std::string shortFluidizedBed()
+{
+    std::ifstream in(std::string(PELLET_SOURCE_DIR) + "/scenarios/cases/fluidized_bed.toml");
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string text = s.str();
+    auto replace = [&](const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        if (at == std::string::npos) throw std::runtime_error("reference scene changed: no '" + from + "'");
+        text.replace(at, from.size(), to);
+    };
+    replace("duration = 60.0", "duration = 1.0");
+    replace("drag = \"gidaspow\"", "drag = \"gidaspow\"\ndeposit = \"divided\"");
+    const auto out = text.find("[output]"), next = text.find("[[stage]]", out);
+    text.erase(out, next - out); // no file
+    return text;
+}
+
+} // namespace
+
+TEST(FluidCoupling, FluidizedBedPressureDropCarriesTheBuoyantWeight)
+{
+    // verification.md §2.2: above U_mf, dp A = W' (274 Pa for 100 spheres of 5.88 mm); the
+    // exchanged drag cancels to round-off. Mean over 1.2 s of the fluidized state.
+    Scene s = load(shortFluidizedBed());
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    double sumDp = 0.0, sumBottom = 0.0;
+    int samples = 0;
+    while (w.time < 4.0) {
+        ASSERT_TRUE(w.advance()) << *w.failure();
+        sumDp += w.probes.at("fluid/pressure_drop");
+        sumBottom += w.wallLoads()[0].normal.z;
+        ++samples;
+        const double onParticles = w.probes.at("fluid/drag_on_particles_z");
+        ASSERT_NEAR(w.probes.at("fluid/drag_from_cells_z"), onParticles, 1e-12 * std::abs(onParticles));
+    }
+    double weight = 0.0; // buoyant weight of the 100 tridisperse spheres
+    for (double r : w.particles.radius) weight += (2330.0 - 1000.0) * 9.81 * 4.0 / 3.0 * pi * r * r * r;
+    const double area = pi * 0.0127 * 0.0127;
+    EXPECT_NEAR(sumDp / samples * area / weight, 1.0, 0.01);
+    EXPECT_LT(std::abs(sumBottom / samples) / weight, 0.01) << "the bed rests on the bottom: not fluidized";
+}

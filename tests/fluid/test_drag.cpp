@@ -1,0 +1,128 @@
+// Drag laws against the golden table of ../shared/docs/verification.md §3.3, the switch
+// points of §3.2b, and the user-library loader's errors.
+#include "pellet/fluid/drag.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace pellet::fluid;
+
+namespace {
+
+struct GoldenRow {
+    std::string law;
+    std::vector<std::pair<double, double>> points; // (eps, Re)
+    std::vector<double> fhat;
+};
+
+std::vector<GoldenRow> readGolden()
+{
+    std::ifstream in(std::string(PELLET_SOURCE_DIR) + "/tests/data/drag_golden.csv");
+    std::string line;
+    std::vector<std::pair<double, double>> points;
+    std::vector<GoldenRow> rows;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::stringstream s(line);
+        std::string cell;
+        std::getline(s, cell, ',');
+        if (cell == "law") {
+            while (std::getline(s, cell, ',')) {
+                const auto colon = cell.find(':');
+                points.push_back({std::stod(cell.substr(0, colon)), std::stod(cell.substr(colon + 1))});
+            }
+            continue;
+        }
+        GoldenRow row{cell, points, {}};
+        while (std::getline(s, cell, ',')) row.fhat.push_back(std::stod(cell));
+        rows.push_back(row);
+    }
+    return rows;
+}
+
+} // namespace
+
+TEST(DragLaws, EveryBuiltinLawMatchesTheGoldenTable)
+{
+    const auto rows = readGolden();
+    ASSERT_EQ(rows.size(), builtinDragLaws().size()) << "one golden row per built-in law";
+    for (const auto& row : rows) {
+        const DragLaw* law = findDragLaw(row.law);
+        ASSERT_NE(law, nullptr) << row.law;
+        for (std::size_t k = 0; k < row.points.size(); ++k) {
+            const auto [eps, re] = row.points[k];
+            // Five decimals printed: half a unit in the last place.
+            EXPECT_NEAR(evaluateFhat(*law, eps, re), row.fhat[k], 5.1e-6)
+                << row.law << " at eps = " << eps << ", Re = " << re;
+        }
+    }
+}
+
+TEST(DragLaws, SelectedGridValuesOfTheReference)
+{
+    // verification.md §3.3, "Selected grid values" (four significant digits).
+    struct Case {
+        const char* law;
+        double eps, re, fhat;
+    };
+    for (const Case& c : {Case{"beetstra", 0.40, 0.1, 37.85}, Case{"beetstra", 0.95, 1000, 38.70},
+                          Case{"di_felice", 0.60, 100, 25.35}, Case{"koch_hill", 0.80, 1000, 76.37},
+                          Case{"gidaspow", 0.95, 0.1, 1.243}, Case{"gidaspow", 0.60, 1000, 279.3}})
+        EXPECT_NEAR(evaluateFhat(*findDragLaw(c.law), c.eps, c.re), c.fhat, 5e-4 * c.fhat) << c.law;
+}
+
+TEST(DragLaws, SwitchPointsAreTakenOnTheDocumentedSide)
+{
+    const DragLaw& g = *findDragLaw("gidaspow");
+    const DragLaw& ergun = *findDragLaw("ergun");
+    const DragLaw& wenYu = *findDragLaw("wen_yu");
+    EXPECT_DOUBLE_EQ(evaluateFhat(g, 0.79, 50), evaluateFhat(ergun, 0.79, 50));
+    EXPECT_DOUBLE_EQ(evaluateFhat(g, 0.81, 50), evaluateFhat(wenYu, 0.81, 50));
+    EXPECT_DOUBLE_EQ(evaluateFhat(g, 0.8, 50), evaluateFhat(wenYu, 0.8, 50)); // Wen-Yu from 0.8 on
+    // C_D = 0.44 from Re = 1000 on (Wen-Yu): 0.44 Re/24 eps^-3.65 at 1001, formula at 999.
+    EXPECT_NEAR(evaluateFhat(wenYu, 0.9, 1001), 0.44 * 1001 / 24 * std::pow(0.9, -3.65), 1e-12);
+    EXPECT_NEAR(evaluateFhat(wenYu, 0.9, 999), (1 + 0.15 * std::pow(999.0, 0.687)) * std::pow(0.9, -3.65), 1e-12);
+}
+
+TEST(DragLaws, IsolatedStokesSphereHasFhatOne)
+{
+    // Fhat -> 1 for an isolated sphere in Stokes flow (the normalisation's definition).
+    for (const char* name : {"schiller_naumann", "wen_yu", "di_felice", "koch_hill", "beetstra", "tenneti"}) {
+        const double f = evaluateFhat(*findDragLaw(name), 1.0 - 1e-9, 1e-6);
+        EXPECT_NEAR(f, 1.0, name == std::string("di_felice") ? 0.05 : 0.01) << name;
+    }
+}
+
+TEST(DragLibrary, MissingFileIsAClearError)
+{
+    try {
+        loadDragLibrary("no/such/libdrag.so");
+        FAIL() << "expected an error";
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find("no such file"), std::string::npos) << e.what();
+    }
+}
+
+void expectLoadError(const char* library, const std::string& expected)
+{
+    try {
+        loadDragLibrary(library);
+        FAIL() << "expected an error from " << library;
+    } catch (const std::runtime_error& e) {
+        EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+}
+
+TEST(DragLibrary, ALibraryWithoutTheSymbolsIsRejected)
+{
+    expectLoadError(PELLET_BAD_DRAG_NOSYMBOL, "missing symbol 'pellet_drag_evaluate'");
+}
+
+TEST(DragLibrary, AnotherAbiVersionIsRejected)
+{
+    expectLoadError(PELLET_BAD_DRAG_VERSION, "built for drag ABI version 999, this pellet has version 1");
+}

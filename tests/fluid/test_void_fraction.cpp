@@ -1,0 +1,219 @@
+// Grid and void fraction: exact areas and volumes, the open volume of the pipe, and every
+// scheme's conservation of the particles' volume (verification.md §2.1, last point).
+#include "geometry.hpp"
+#include "pellet/fluid/grid.hpp"
+#include "void_fraction.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+
+using namespace pellet;
+using namespace pellet::fluid;
+
+namespace {
+constexpr double pi = std::numbers::pi;
+double sphereVolume(double r) { return 4.0 / 3.0 * pi * r * r * r; }
+
+Region pipe(double radius = 0.0127, double bottom = 0.0, double top = 0.06)
+{
+    Region r;
+    r.shape = Region::Shape::Cylinder;
+    r.radius = radius;
+    r.zMin = bottom, r.zMax = top;
+    return r;
+}
+} // namespace
+
+TEST(Geometry, DiscRectangleAreaIsExact)
+{
+    const double rho = 0.7;
+    EXPECT_NEAR(discRectangleArea(rho, -1, 1, -1, 1), pi * rho * rho, 1e-14);
+    EXPECT_NEAR(discRectangleArea(rho, 0, 1, 0, 1), pi * rho * rho / 4, 1e-14);
+    EXPECT_NEAR(discRectangleArea(rho, -1, 1, 0.3, 1),
+                rho * rho * std::acos(0.3 / rho) - 0.3 * std::sqrt(rho * rho - 0.09),
+                1e-14);                                                          // circular segment above y = 0.3
+    EXPECT_NEAR(discRectangleArea(rho, -0.2, 0.1, -0.3, 0.2), 0.3 * 0.5, 1e-15); // inside
+    // A partition of the plane into cells sums to the disc, wherever the disc sits.
+    std::mt19937_64 rng(7);
+    std::uniform_real_distribution<double> u(-0.5, 0.5);
+    for (int trial = 0; trial < 20; ++trial) {
+        const double cx = u(rng), cy = u(rng), h = 0.23;
+        double sum = 0.0;
+        for (int i = -6; i < 6; ++i)
+            for (int j = -6; j < 6; ++j)
+                sum += discRectangleArea(rho, i * h - cx, (i + 1) * h - cx, j * h - cy, (j + 1) * h - cy);
+        EXPECT_NEAR(sum, pi * rho * rho, 1e-13);
+    }
+}
+
+TEST(Geometry, SphereBoxVolumeIsExactToQuadratureAccuracy)
+{
+    const double r = 1.0;
+    // A spherical cap above z = 0.4: pi a^2 (3r - a)/3 with a = 0.6.
+    const double a = 0.6;
+    EXPECT_NEAR(sphereBoxVolume({0, 0, 0}, r, {-2, -2, 0.4}, {2, 2, 2}), pi * a * a * (3 * r - a) / 3, 1e-12);
+    EXPECT_NEAR(sphereBoxVolume({0, 0, 0}, r, {0, 0, 0}, {2, 2, 2}), sphereVolume(r) / 8, 1e-12);
+    // Cells of a grid, the sphere anywhere: the cells' volumes add up to the sphere's.
+    std::mt19937_64 rng(11);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (const double h : {0.5, 0.8, 1.3}) {
+        for (int trial = 0; trial < 10; ++trial) {
+            const Vec3 c{u(rng) * h, u(rng) * h, u(rng) * h};
+            double sum = 0.0;
+            for (int i = -4; i < 5; ++i)
+                for (int j = -4; j < 5; ++j)
+                    for (int k = -4; k < 5; ++k)
+                        sum += sphereBoxVolume(c, r, {i * h, j * h, k * h}, {(i + 1) * h, (j + 1) * h, (k + 1) * h});
+            EXPECT_NEAR(sum, sphereVolume(r), 3e-5 * sphereVolume(r)) << "h = " << h; // quadrature accuracy
+        }
+    }
+}
+
+TEST(Grid, OpenVolumeOfThePipeIsExactAndTheTreeAgrees)
+{
+    const Region region = pipe(0.0127, 0.0, 0.0601); // the top layer is a partial one
+    const Grid g(region, 2.5e-3);
+    double volume = 0.0;
+    for (std::size_t c = 0; c < g.size(); ++c) volume += g.openVolume(c);
+    EXPECT_NEAR(volume, pi * 0.0127 * 0.0127 * 0.0601, 1e-13 * volume);
+    for (int i = -8; i < 8; ++i)
+        for (int j = -8; j < 8; ++j)
+            for (int k = -1; k < g.layers() + 1; ++k) ASSERT_EQ(g.find(i, j, k), g.findInTree(i, j, k));
+    for (std::size_t c = 0; c < g.size(); ++c)
+        for (int f = 0; f < 6; ++f) {
+            const auto n = g.neighbors(c)[std::size_t(f)];
+            if (n >= 0) EXPECT_EQ(g.neighbors(std::size_t(n))[std::size_t(f ^ 1)], std::int32_t(c));
+        }
+}
+
+namespace {
+
+struct Bed {
+    std::vector<Vec3> position;
+    std::vector<double> radius;
+    double volume = 0.0;
+};
+
+/// Spheres anywhere in the pipe, some pressed 0.1 mm into the wall or the bottom.
+Bed randomBed(int n, std::uint64_t seed)
+{
+    std::mt19937_64 rng(seed);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    Bed b;
+    for (int k = 0; k < n; ++k) {
+        const double r = 2.94e-3;
+        const double rho = (k % 4 == 0) ? 0.0127 - r + 1e-4 : (0.0127 - r) * std::sqrt(u(rng));
+        const double phi = 2 * pi * u(rng);
+        const double z = (k % 7 == 0) ? r - 1e-4 : r + u(rng) * 0.04;
+        b.position.push_back({rho * std::cos(phi), rho * std::sin(phi), z});
+        b.radius.push_back(r);
+        b.volume += sphereVolume(r);
+    }
+    return b;
+}
+
+} // namespace
+
+TEST(VoidFraction, EverySchemeConservesTheParticlesVolume)
+{
+    const Grid g(pipe(), 2.94e-3);
+    const Bed bed = randomBed(60, 3);
+    for (const auto& name : voidSchemeNames()) {
+        VoidSettings s;
+        s.scheme = parseVoidScheme(name);
+        s.filterLength = 5.88e-3;
+        s.minVoidFraction = 0.0;
+        VoidFraction vf(g, s);
+        vf.map(bed.position, bed.radius);
+        double solid = 0.0, fromEps = 0.0;
+        for (std::size_t c = 0; c < g.size(); ++c) {
+            solid += vf.solidVolume()[c];
+            fromEps += (1.0 - vf.voidFraction()[c]) * g.openVolume(c);
+        }
+        EXPECT_NEAR(solid, bed.volume, 1e-13 * bed.volume) << name;
+        // Schemes without the filter overfill cells smaller than the spheres (eps < 0 is
+        // clipped, and counted); the filtered one does not, and eps carries all the volume.
+        if (s.scheme == VoidScheme::Diffusion) {
+            EXPECT_EQ(vf.clippedCells(), 0u);
+            EXPECT_NEAR(fromEps, bed.volume, 1e-12 * bed.volume) << name;
+        } else {
+            EXPECT_GT(vf.clippedCells(), 0u) << name;
+        }
+    }
+}
+
+TEST(VoidFraction, OneParticleIntegratesToItsVolumeAnywhereAlsoAcrossTheWall)
+{
+    const Grid g(pipe(), 2.5e-3);
+    VoidSettings s;
+    s.filterLength = 5.88e-3;
+    VoidFraction vf(g, s);
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (int trial = 0; trial < 30; ++trial) {
+        const double r = 2.94e-3;
+        // Up to 0.3 mm into the wall (a contact overlap).
+        const double rho = 0.0127 - r + 3e-4 * u(rng), phi = 2 * pi * u(rng);
+        const std::vector<Vec3> x{{rho * std::cos(phi), rho * std::sin(phi), 0.01 + 0.03 * u(rng)}};
+        const std::vector<double> radius{r};
+        vf.map(x, radius);
+        double solid = 0.0;
+        for (double v : vf.solidVolume()) solid += v;
+        EXPECT_NEAR(solid, sphereVolume(r), 1e-13 * sphereVolume(r));
+    }
+}
+
+TEST(VoidFraction, AParticleCrossingCellsGivesASmoothVoidFraction)
+{
+    // eps of a fixed cell while a sphere moves along x in steps of h/20: the filtered scheme
+    // changes by a small fraction of its range per step; the centre scheme jumps at faces.
+    const Grid g(pipe(), 2.94e-3);
+    auto maxStepOverRange = [&](VoidScheme scheme) {
+        VoidSettings s;
+        s.scheme = scheme;
+        s.filterLength = 5.88e-3;
+        s.minVoidFraction = 0.0;
+        VoidFraction vf(g, s);
+        const auto q = g.cellOf({0.0, 0.0, 0.02});
+        const auto cell = std::size_t(g.find(q[0], q[1], q[2]));
+        std::vector<double> eps;
+        for (int k = 0; k <= 80; ++k) {
+            const std::vector<Vec3> x{{-0.006 + 0.012 * k / 80.0, 0.0, 0.02}};
+            vf.map(x, std::vector<double>{2.94e-3});
+            eps.push_back(vf.voidFraction()[cell]);
+        }
+        double step = 0.0;
+        for (std::size_t k = 1; k < eps.size(); ++k) step = std::max(step, std::abs(eps[k] - eps[k - 1]));
+        const auto [lo, hi] = std::minmax_element(eps.begin(), eps.end());
+        return step / (*hi - *lo);
+    };
+    EXPECT_LT(maxStepOverRange(VoidScheme::Diffusion), 0.05);
+    EXPECT_GT(maxStepOverRange(VoidScheme::Centre), 0.9); // the test can tell a jump
+}
+
+TEST(VoidFraction, SpreadMomentumSumsToTheParticlesToRoundOff)
+{
+    const Grid g(pipe(), 2.94e-3);
+    const Bed bed = randomBed(80, 9);
+    std::vector<Vec3> force;
+    Vec3 total;
+    for (std::size_t k = 0; k < bed.position.size(); ++k) {
+        force.push_back({1e-3 * std::sin(double(k)), -2e-3 * std::cos(double(k)), 1e-3 + 1e-4 * double(k)});
+        total += force.back();
+    }
+    for (const auto& name : voidSchemeNames()) {
+        VoidSettings s;
+        s.scheme = parseVoidScheme(name);
+        s.filterLength = 5.88e-3;
+        VoidFraction vf(g, s);
+        vf.map(bed.position, bed.radius);
+        std::vector<Vec3> cells;
+        vf.spread(force, cells);
+        Vec3 sum;
+        for (const auto& c : cells) sum += c;
+        for (int d = 0; d < 3; ++d) EXPECT_NEAR(sum[d], total[d], 1e-14) << name << " component " << d;
+    }
+}
