@@ -19,6 +19,9 @@ find_package(tomlplusplus 3 CONFIG REQUIRED)
 find_package(CLI11 2 CONFIG REQUIRED)
 find_package(ZLIB REQUIRED)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 add_library(pellet_warnings INTERFACE)
 target_compile_options(pellet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>
@@ -47,3 +50,11 @@ add_subdirectory(analysis)
 if(PELLET_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+
+# `cmake --install`: the pellet command and the package for user drag libraries.
+install(EXPORT pelletTargets NAMESPACE pellet:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pellet)
+configure_package_config_file(cmake/pelletConfig.cmake.in ${PROJECT_BINARY_DIR}/pelletConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pellet)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/pelletConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/pelletConfig.cmake ${PROJECT_BINARY_DIR}/pelletConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/pellet)

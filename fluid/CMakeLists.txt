@@ -11,6 +11,14 @@ add_library(pellet_fluid STATIC
   src/models/plug.cpp
   src/void_fraction.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)
-target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                               $<INSTALL_INTERFACE:include>)
+target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE OpenVDB::openvdb ${CMAKE_DL_LIBS} pellet_warnings)
+
+# The drag-law ABI, exported for user libraries built out of tree (plugins/example_drag).
+add_library(pellet_drag_abi INTERFACE)
+add_library(pellet::drag_abi ALIAS pellet_drag_abi)
+set_target_properties(pellet_drag_abi PROPERTIES EXPORT_NAME drag_abi)
+target_include_directories(pellet_drag_abi INTERFACE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+install(TARGETS pellet_drag_abi EXPORT pelletTargets)
+install(FILES include/pellet/fluid/drag_abi.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/pellet/fluid)

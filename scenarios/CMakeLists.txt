@@ -8,3 +8,5 @@ target_link_libraries(pellet PRIVATE pellet_scenarios pellet_analysis CLI11::CLI
 
 # The plot script of `pellet analyze --plots` lives beside the executable.
 configure_file(${PROJECT_SOURCE_DIR}/analysis/plots/analyze_plots.py ${CMAKE_CURRENT_BINARY_DIR}/analyze_plots.py COPYONLY)
+install(TARGETS pellet RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/analyze_plots.py DESTINATION ${CMAKE_INSTALL_BINDIR})

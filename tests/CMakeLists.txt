@@ -61,3 +61,10 @@ gtest_discover_tests(test_fluid_long DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 180
 target_compile_definitions(test_fluid PRIVATE PELLET_BAD_DRAG_VERSION="$<TARGET_FILE:bad_drag_version>"
                                               PELLET_BAD_DRAG_NOSYMBOL="$<TARGET_FILE:bad_drag_nosymbol>")
 add_dependencies(test_fluid bad_drag_version bad_drag_nosymbol)
+# The out-of-tree drag library: install, build plugins/example_drag against the package, load it.
+add_executable(test_example_drag fluid/test_example_drag.cpp)
+target_link_libraries(test_example_drag PRIVATE pellet_scenarios pellet_fluid GTest::gtest_main pellet_warnings)
+target_include_directories(test_example_drag PRIVATE ${PROJECT_SOURCE_DIR}/scenarios/src)
+add_test(NAME ExampleDragLibrary
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fluid/example_drag.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
+                 $<TARGET_FILE:test_example_drag>)

@@ -23,7 +23,7 @@ namespace pellet {
 namespace {
 
 struct Sample {
-    double time, kineticEnergy, maxOverlapRatio;
+    double time, kineticEnergy, maxOverlapRatio, top;
     std::uint64_t step, contacts, wallContacts;
     std::vector<WallLoad> loads;
     std::map<std::string, double> probes;
@@ -124,7 +124,11 @@ private:
 
     void sample(const World& w)
     {
-        Sample s{w.time, w.kineticEnergy(), w.maxOverlapRatio(), w.step, w.touchingPairs(), 0, w.wallLoads(), w.probes};
+        double top = -std::numeric_limits<double>::infinity();
+        for (std::size_t i = 0; i < w.particles.size(); ++i)
+            top = std::max(top, w.particles.position[i].z + w.particles.radius[i]);
+        Sample s{w.time,        w.kineticEnergy(), w.maxOverlapRatio(), top, w.step, w.touchingPairs(), 0,
+                 w.wallLoads(), w.probes};
         for (const auto& l : s.loads) s.wallContacts += l.contacts;
         mSeries.push_back(std::move(s));
     }
@@ -204,11 +208,11 @@ private:
     {
         auto g = h5::createGroup(mFile, "timeseries");
         const std::size_t n = mSeries.size();
-        std::vector<double> t(n), ke(n), ov(n), wn(n * nw * 3), wt(n * nw * 3), wm(n * nw);
+        std::vector<double> t(n), ke(n), ov(n), top(n), wn(n * nw * 3), wt(n * nw * 3), wm(n * nw);
         std::vector<std::uint64_t> step(n), c(n), wc(n);
         for (std::size_t k = 0; k < n; ++k) {
             const Sample& s = mSeries[k];
-            t[k] = s.time, ke[k] = s.kineticEnergy, ov[k] = s.maxOverlapRatio;
+            t[k] = s.time, ke[k] = s.kineticEnergy, ov[k] = s.maxOverlapRatio, top[k] = s.top;
             step[k] = s.step, c[k] = s.contacts, wc[k] = s.wallContacts;
             for (std::size_t w = 0; w < nw && w < s.loads.size(); ++w) {
                 for (int d = 0; d < 3; ++d) {
@@ -224,6 +228,7 @@ private:
         h5::write(g, "contacts", c);
         h5::write(g, "wall_contacts", wc);
         h5::write(g, "max_overlap_ratio", ov);
+        h5::write(g, "top", top); // max(z + r): the bed height of the reference study
         // Loads received by each wall, rows = samples, cols = wall * 3 + component.
         h5::write(g, "wall_normal_force", wn.data(), n, nw * 3);
         h5::write(g, "wall_tangential_force", wt.data(), n, nw * 3);

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <numbers>
 #include <sstream>
 #include <unordered_map>
 
@@ -230,7 +231,7 @@ template <class T> void jsonList(std::ostream& o, const std::vector<T>& v)
 /// output, printed and written next to it (OUTPUT.analysis.json, OUTPUT.analysis.md); with
 /// --plots the pictures too. docs/analysis.md.
 int analyze(const std::string& path, double window, const std::string& heightDefinition, double gravity,
-            double shellTolerance, bool plots)
+            double fluidDensity, double shellTolerance, bool plots)
 {
     using namespace pellet::analysis;
     const OutputFile f(path);
@@ -253,7 +254,10 @@ int analyze(const std::string& path, double window, const std::string& heightDef
     const MeanStd h = meanStd(inWindow);
     const WallLoads loads = wallLoads(f, from);
     double weight = 0.0, d = 0.0;
-    for (double m : last.mass) weight += gravity * m;
+    for (std::size_t i = 0; i < last.mass.size(); ++i) { // buoyant weight: m g (1 - rho_f / rho_p)
+        const double volume = 4.0 / 3.0 * std::numbers::pi * std::pow(last.radius[i], 3);
+        weight += gravity * (last.mass[i] - fluidDensity * volume);
+    }
     for (double r : last.radius) d += 2.0 * r / double(last.radius.size());
     const double support = loads.bottomVertical.mean + loads.wallVertical.mean;
     const double tolerance = shellTolerance > 0.0 ? shellTolerance : 0.25 * d;
@@ -268,8 +272,8 @@ int analyze(const std::string& path, double window, const std::string& heightDef
        << "- lateral wall: F_nw " << loads.wallNormal.mean << " N (std " << loads.wallNormal.std << "), F_tw "
        << loads.wallTangential.mean << " N (std " << loads.wallTangential.std << "), F_zw " << loads.wallVertical.mean
        << " N (std " << loads.wallVertical.std << ")\n"
-       << "- weight of the bed (g = " << gravity << " m/s^2): " << weight
-       << " N; (F_zb + F_zw) / weight = " << support / weight << "\n";
+       << "- " << (fluidDensity > 0.0 ? "buoyant " : "") << "weight of the bed (g = " << gravity << " m/s^2, fluid "
+       << fluidDensity << " kg/m^3): " << weight << " N; (F_zb + F_zw) / weight = " << support / weight << "\n";
     js << std::setprecision(8) << "{\"file\":" << json(path) << ",\"particles\":" << last.id.size()
        << ",\"time\":" << last.time << ",\"window_from\":" << from << ",\"mean_diameter\":" << d
        << ",\"bed_height\":{\"definition\":" << json(def.describe()) << ",\"mean\":" << h.mean << ",\"std\":" << h.std
@@ -499,12 +503,15 @@ int main(int argc, char** argv)
     benchCmd->add_option("--steps", steps, "steps to time (default: the scene's stages)");
     benchCmd->add_option("--repeat", repeat, "runs, each from the initial state")->check(CLI::Range(1, 1000));
     std::string heightDefinition = "top_fraction:0.05";
-    double window = 2.0, gravity = 9.81;
+    double window = 2.0, gravity = 9.81, fluidDensity = 0.0;
     auto* analyzeCmd = app.add_subcommand("analyze", "bed height and wall loads of an output (docs/analysis.md)");
     analyzeCmd->add_option("output", scene, "a pellet output file (HDF5)")->required();
     analyzeCmd->add_option("--window", window, "average over the last this many seconds [s]");
     analyzeCmd->add_option("--height", heightDefinition, "bed height: max_top, top_fraction:F or quantile:Q");
     analyzeCmd->add_option("--gravity", gravity, "|g| for the weight of the bed [m/s^2]");
+    analyzeCmd
+        ->add_option("--fluid-density", fluidDensity, "for the buoyant weight of the bed [kg/m^3] (default 0: dry)")
+        ->check(CLI::Range(0.0, 1e5));
     double shellTolerance = 0.0;
     bool plots = false;
     analyzeCmd->add_option("--shell-tolerance", shellTolerance, "shell layer half-width [m] (default: d/4)");
@@ -530,7 +537,7 @@ int main(int argc, char** argv)
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         if (*checkCmd) return check(scene);
         if (*benchCmd) return bench(scene, threads, steps, repeat);
-        if (*analyzeCmd) return analyze(scene, window, heightDefinition, gravity, shellTolerance, plots);
+        if (*analyzeCmd) return analyze(scene, window, heightDefinition, gravity, fluidDensity, shellTolerance, plots);
         return run(scene, out, restart, quiet, log, threads);
     } catch (const SceneError& e) {
         std::cerr << "error: " << e.what() << std::endl;

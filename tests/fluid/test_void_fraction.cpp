@@ -85,7 +85,9 @@ TEST(Grid, OpenVolumeOfThePipeIsExactAndTheTreeAgrees)
     for (std::size_t c = 0; c < g.size(); ++c)
         for (int f = 0; f < 6; ++f) {
             const auto n = g.neighbors(c)[std::size_t(f)];
-            if (n >= 0) EXPECT_EQ(g.neighbors(std::size_t(n))[std::size_t(f ^ 1)], std::int32_t(c));
+            if (n >= 0) {
+                EXPECT_EQ(g.neighbors(std::size_t(n))[std::size_t(f ^ 1)], std::int32_t(c));
+            }
         }
 }
 
