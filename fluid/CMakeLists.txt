@@ -2,6 +2,7 @@
 # Boost by hand, TBB found before, module mode through Debian's FindOpenVDB).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 find_package(OpenVDB 10 REQUIRED)
+find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS arkode nvecserial sunlinsolpcg sunlinsolspgmr)
 
 add_library(pellet_fluid STATIC
   src/coupling.cpp
@@ -9,10 +10,12 @@ add_library(pellet_fluid STATIC
   src/geometry.cpp
   src/grid.cpp
   src/models/plug.cpp
+  src/models/volume_averaged.cpp
   src/void_fraction.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)
 target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE OpenVDB::openvdb ${CMAKE_DL_LIBS} pellet_warnings)
+target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsolpcg
+                                                     SUNDIALS::sunlinsolspgmr ${CMAKE_DL_LIBS} pellet_warnings)
 
 # The drag-law ABI, exported for user libraries built out of tree (plugins/example_drag).
 add_library(pellet_drag_abi INTERFACE)

@@ -9,6 +9,7 @@
 #include "model.hpp"
 #include "pellet/engine/world.hpp"
 #include "pellet/fluid/drag.hpp"
+#include "pellet/fluid/view.hpp"
 #include "void_fraction.hpp"
 
 #include <algorithm>
@@ -46,13 +47,17 @@ struct CouplingSettings {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-class FluidCoupling final : public Plugin {
+class FluidCoupling final : public Plugin, public FluidView {
 public:
     FluidCoupling(CouplingSettings s, FluidProperties fluid, DragLaw law, std::unique_ptr<FluidModel> model)
         : mSettings(std::move(s)), mFluid(fluid), mLaw(std::move(law)), mModel(std::move(model))
     {
     }
     std::string_view name() const override { return "fluid"; }
+    const Grid& grid() const override { return *mGrid; }
+    const std::vector<double>& voidFraction() const override { return mEpsCurrent; }
+    const std::vector<Vec3>& velocity() const override { return mFields.velocity; }
+    const std::vector<Vec3>& pressureGradient() const override { return mFields.pressureGradient; }
     ForcePhase forcePhase() const override { return ForcePhase::AfterContacts; }
 
     void setup(World& w, bool /*restarting*/) override
@@ -150,8 +155,8 @@ public:
         }
 
         t0 = Clock::now();
-        const ModelReport report =
-            mModel->advance(*mGrid, mFluid, w.time - interval, interval, {&mEpsCurrent, &mCellDrag}, mFields);
+        const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval,
+                                                   {&mEpsCurrent, &mEpsPrevious, &mCellDrag}, mFields);
         mSeconds.model += since(t0);
         for (std::size_t c = 0; c < mGrid->size(); ++c)
             if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
@@ -204,6 +209,13 @@ private:
         w.probes["fluid/drag_on_particles_z"] = dragParticles;
         w.probes["fluid/drag_from_cells_z"] = dragCells;
         w.probes["fluid/cells"] = double(mGrid->size());
+        w.probes["fluid/continuity_residual"] = r.continuityResidual;
+        w.probes["fluid/pressure_iterations"] = double(r.iterations);
+        w.probes["fluid/predictor_steps"] = double(r.predictorSteps);
+        w.probes["fluid/predictor_evaluations"] = double(r.predictorEvaluations);
+        w.probes["fluid/predictor_linear_iterations"] = double(r.predictorLinearIterations);
+        w.probes["fluid/seconds_predictor_step"] = r.predictorSeconds;
+        w.probes["fluid/seconds_pressure_step"] = r.pressureSeconds;
     }
 
     CouplingSettings mSettings;
@@ -278,6 +290,16 @@ std::vector<ParamSpec> couplingParams()
         forcesParam(),
         realParam("added_mass_coefficient", "-", "C_a of the added mass C_a rho_f V_p", 0.5, 0.0, 10.0),
     };
+}
+
+std::vector<ParamSpec> volumeAveragedParams()
+{
+    return {realParam("relative_tolerance", "-", "ARKStep relative tolerance of the momentum predictor", 1e-4, 0.0, 0.1,
+                      true),
+            realParam("absolute_tolerance", "m/s", "ARKStep absolute tolerance of eps u", 1e-6, 0.0, 1.0, true),
+            realParam("pressure_tolerance", "-",
+                      "PCG residual of the pressure equation relative to its right-hand side", 1e-9, 0.0, 1e-2, true),
+            boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true)};
 }
 
 std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, std::unique_ptr<FluidModel> model)
@@ -357,6 +379,19 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
 void registerFluidPlugins(Registry& r)
 {
     auto& table = r.plugins[PluginKind::Fluid];
+    auto volumeAveraged = couplingParams();
+    for (auto& extra : volumeAveragedParams()) volumeAveraged.push_back(extra);
+    table.add({"volume_averaged",
+               "3D volume-averaged equations (model A): ARKStep IMEX momentum predictor, variable-coefficient "
+               "pressure equation by PCG",
+               volumeAveraged, [](const Params& p, const BuildContext& ctx) {
+                   VolumeAveragedSettings s;
+                   s.relativeTolerance = p.real("relative_tolerance");
+                   s.absoluteTolerance = p.real("absolute_tolerance");
+                   s.pressureTolerance = p.real("pressure_tolerance");
+                   s.voidFractionRate = p.flag("void_fraction_rate");
+                   return makeCoupling(p, ctx, makeVolumeAveragedModel(s));
+               }});
     table.add({"plug",
                "prescribed plug flow: U(t)/eps along the axis, pressure gradient from each layer's momentum balance",
                couplingParams(),

@@ -4,6 +4,7 @@
 
 #include <openvdb/openvdb.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -37,17 +38,38 @@ double openArea(const Region& r, double x0, double x1, double y0, double y1)
 
 constexpr double kMinOpen = 1e-9; // cells with less open volume are left out
 
+/// Length inside the region's cross-section of the segment {x = at, y in [a, b]} (alongX:
+/// the line x = at) or {y = at, x in [a, b]}.
+double openLength(const Region& r, double at, double a, double b, bool alongX)
+{
+    double lo, hi;
+    if (r.shape == Region::Shape::Cylinder) {
+        const double off = at - (alongX ? r.centerX : r.centerY), centre = alongX ? r.centerY : r.centerX;
+        if (std::abs(off) >= r.radius) return 0.0;
+        const double half = std::sqrt(r.radius * r.radius - off * off);
+        lo = centre - half, hi = centre + half;
+    } else {
+        lo = alongX ? r.boxMin.y : r.boxMin.x, hi = alongX ? r.boxMax.y : r.boxMax.x;
+    }
+    return std::max(0.0, std::min(b, hi) - std::max(a, lo));
+}
+
 } // namespace
 
-Grid::Grid(const Region& region, double h) : mRegion(region), mH(h)
+Grid::Grid(const Region& region, double requested) : mRegion(region), mH(requested)
 {
     static const bool initialized = [] {
         openvdb::initialize();
         return true;
     }();
     (void)initialized;
-    if (!(h > 0.0) || !(region.zMax > region.zMin))
+    if (!(requested > 0.0) || !(region.zMax > region.zMin))
         throw std::invalid_argument("fluid grid: empty region or cell size");
+    // Whole layers from inlet to outlet: the cell size is reduced to the nearest that divides
+    // the height (so that every cell centre and the outlet are where the stencils assume).
+    mLayers = int(std::ceil((region.zMax - region.zMin) / requested - 1e-9));
+    mH = (region.zMax - region.zMin) / mLayers;
+    const double h = mH;
     double xlo, xhi, ylo, yhi;
     if (region.shape == Region::Shape::Cylinder) {
         xlo = region.centerX - region.radius, xhi = region.centerX + region.radius;
@@ -60,7 +82,6 @@ Grid::Grid(const Region& region, double h) : mRegion(region), mH(h)
     const int nx = int(std::ceil(0.5 * (xhi - xlo) / h - 1e-9)), ny = int(std::ceil(0.5 * (yhi - ylo) / h - 1e-9));
     mOrigin = {cx, cy, region.zMin};
     mK0 = 0;
-    mLayers = int(std::ceil((region.zMax - region.zMin) / h - 1e-9));
 
     // The cross-section's cells, then the same pattern on every layer.
     std::vector<std::pair<std::array<int, 2>, double>> section;
@@ -96,16 +117,66 @@ Grid::Grid(const Region& region, double h) : mRegion(region), mH(h)
             const auto& q = mIjk[c];
             const std::int32_t n = findInTree(q[0] + dir[f][0], q[1] + dir[f][1], q[2] + dir[f][2]);
             mNeighbors[c][std::size_t(f)] = n;
-            // A face's open fraction: the smaller of the two cells' cross-section fractions
-            // (exact for axial faces, a close bound for the lateral faces of cut cells).
+            // A face's open fraction: axial faces are open where the cross-section is (the
+            // cell's own fraction); a lateral face is a segment of the cross-section's boundary
+            // line times the layer height, open where the segment is inside the region.
             double open = 0.0;
             if (n >= 0) {
-                const double fc = mOpen[c] * h / layerHeight(q[2] - mK0);
-                const double fn = mOpen[std::size_t(n)] * h / layerHeight(mIjk[std::size_t(n)][2] - mK0);
-                open = f >= 4 ? std::min(fc, fn) : std::min(fc, fn) * layerHeight(q[2] - mK0) / h;
+                const Vec3 lo = cellLow(q);
+                if (f >= 4)
+                    open = mOpen[c];
+                else if (f < 2)
+                    open = openLength(mRegion, lo.x + (f == 1 ? h : 0.0), lo.y, lo.y + h, true) / h;
+                else
+                    open = openLength(mRegion, lo.y + (f == 3 ? h : 0.0), lo.x, lo.x + h, false) / h;
             }
             mFace[c][std::size_t(f)] = open;
         }
+    computeWalls(nx, ny);
+}
+
+/// The lateral wall's area and distance per cell. The cylinder's circle is walked in 2^16
+/// equal arcs, each put in the cell of its midpoint (arc lengths exact to about 1e-4 of a
+/// cell's share); a box's walls are the faces on its sides.
+void Grid::computeWalls(int nx, int ny)
+{
+    const std::size_t perLayer = std::size_t(mPerLayer);
+    std::vector<double> arc(perLayer, 0.0), distance(perLayer, mH);
+    const double cx = mOrigin.x, cy = mOrigin.y;
+    auto sectionIndex = [&](double x, double y) -> std::int32_t {
+        const int i = int(std::floor((x - cx) / mH)), j = int(std::floor((y - cy) / mH));
+        const int a = i + nx, b = j + ny;
+        if (a < 0 || b < 0 || a >= 2 * nx || b >= 2 * ny) return -1;
+        return mSection[std::size_t(a * 2 * ny + b)];
+    };
+    if (mRegion.shape == Region::Shape::Cylinder) {
+        const int n = 1 << 16;
+        const double R = mRegion.radius, piece = 2.0 * std::numbers::pi * R / n;
+        for (int k = 0; k < n; ++k) {
+            const double phi = 2.0 * std::numbers::pi * (k + 0.5) / n;
+            // just inside the wall, so that the arc lands in an active cell
+            const auto s = sectionIndex(mRegion.centerX + (R - 1e-9) * std::cos(phi),
+                                        mRegion.centerY + (R - 1e-9) * std::sin(phi));
+            if (s >= 0) arc[std::size_t(s)] += piece;
+        }
+        for (std::size_t s = 0; s < perLayer; ++s) {
+            const Vec3 c = center(s);
+            distance[s] = std::hypot(c.x - mRegion.centerX, c.y - mRegion.centerY);
+            distance[s] = std::clamp(R - distance[s], 0.1 * mH, mH);
+        }
+    } else {
+        for (std::size_t s = 0; s < perLayer; ++s) {
+            for (int f = 0; f < 4; ++f)
+                if (mNeighbors[s][std::size_t(f)] < 0) arc[s] += mH;
+            distance[s] = 0.5 * mH;
+        }
+    }
+    mWallArea.resize(mIjk.size());
+    mWallDistance.resize(mIjk.size());
+    for (std::size_t c = 0; c < mIjk.size(); ++c) {
+        mWallArea[c] = arc[c % perLayer] * mH;
+        mWallDistance[c] = distance[c % perLayer];
+    }
 }
 
 Grid::~Grid() = default;

@@ -31,7 +31,8 @@ struct CellFields {
 
 /// What the coupling hands a model each fluid step.
 struct ExchangeState {
-    const std::vector<double>* voidFraction = nullptr; ///< per cell
+    const std::vector<double>* voidFraction = nullptr;         ///< per cell, at the end of the step
+    const std::vector<double>* previousVoidFraction = nullptr; ///< per cell, at its start
     const std::vector<Vec3>* dragOnParticles =
         nullptr; ///< mean drag the fluid gave the particles in each cell over the last interval [N]
 };
@@ -41,6 +42,10 @@ struct ModelReport {
     double pressureDrop = 0.0;        ///< p(inlet) - p(outlet) minus the hydrostatic part [Pa]
     double superficialVelocity = 0.0; ///< at the inlet [m/s]
     int iterations = 0;               ///< linear or nonlinear iterations of the step
+    double continuityResidual = 0.0;  ///< max |div(eps u) + d eps/dt| V_c over the inflow [-]
+    double predictorSeconds = 0.0, pressureSeconds = 0.0;
+    int predictorSteps = 0, predictorEvaluations = 0,
+        predictorLinearIterations = 0; ///< of this step (ARKStep counts are cumulative since the last ReInit)
 };
 
 class FluidModel {
@@ -57,5 +62,18 @@ public:
 /// The plug model: U(t)/eps per cell along the axis, pressure gradient from each axial
 /// layer's momentum balance; no field solve.
 std::unique_ptr<FluidModel> makePlugModel();
+
+/// The 3D volume-averaged incompressible equations (model A), fractional step: momentum
+/// predictor by SUNDIALS ARKStep (IMEX: viscous terms implicit, GMRES matrix-free; advection,
+/// pressure gradient, gravity and the exchanged drag explicit), then a variable-coefficient
+/// pressure equation by SUNDIALS PCG (Jacobi preconditioner). Collocated cells, face fluxes
+/// with a Rhie-Chow correction.
+struct VolumeAveragedSettings {
+    double relativeTolerance = 1e-4;
+    double absoluteTolerance = 1e-6; ///< [m/s]
+    double pressureTolerance = 1e-9; ///< PCG residual relative to the right-hand side
+    bool voidFractionRate = true;    ///< keep d eps/dt in the continuity equation
+};
+std::unique_ptr<FluidModel> makeVolumeAveragedModel(const VolumeAveragedSettings& settings);
 
 } // namespace pellet::fluid

@@ -74,11 +74,13 @@ TEST(Geometry, SphereBoxVolumeIsExactToQuadratureAccuracy)
 
 TEST(Grid, OpenVolumeOfThePipeIsExactAndTheTreeAgrees)
 {
-    const Region region = pipe(0.0127, 0.0, 0.0601); // the top layer is a partial one
+    const Region region = pipe(0.0127, 0.0, 0.0601); // not a whole number of 2.5 mm layers
     const Grid g(region, 2.5e-3);
     double volume = 0.0;
     for (std::size_t c = 0; c < g.size(); ++c) volume += g.openVolume(c);
     EXPECT_NEAR(volume, pi * 0.0127 * 0.0127 * 0.0601, 1e-13 * volume);
+    EXPECT_NEAR(g.cellSize() * g.layers(), 0.0601, 1e-15);
+    EXPECT_LE(g.cellSize(), 2.5e-3);
     for (int i = -8; i < 8; ++i)
         for (int j = -8; j < 8; ++j)
             for (int k = -1; k < g.layers() + 1; ++k) ASSERT_EQ(g.find(i, j, k), g.findInTree(i, j, k));

@@ -17,7 +17,7 @@ public:
     {
         const std::vector<double> ones(grid.size(), 1.0);
         const std::vector<Vec3> none(grid.size());
-        advance(grid, fluid, t, 0.0, {&ones, &none}, fields);
+        advance(grid, fluid, t, 0.0, {&ones, &ones, &none}, fields);
     }
 
     ModelReport advance(const Grid& grid, const FluidProperties& fluid, double t, double dt, const ExchangeState& ex,

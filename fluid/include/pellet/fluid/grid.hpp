@@ -25,6 +25,7 @@ struct Region {
 
 class Grid {
 public:
+    /// The cell size is the largest not above `cellSize` that divides the region's height.
     Grid(const Region& region, double cellSize);
     ~Grid();
     Grid(Grid&&) noexcept;
@@ -62,6 +63,11 @@ public:
     /// Open area fraction of the face between c and its neighbour in direction f (0..5).
     double faceFraction(std::size_t c, int f) const { return mFace[c][std::size_t(f)]; }
 
+    /// Area of the lateral wall (the pipe or the box's sides) inside cell c [m^2], and the
+    /// distance from the cell's centre to it [m], clamped to [h/10, h] (0 area: no wall).
+    double wallArea(std::size_t c) const { return mWallArea[c]; }
+    double wallDistance(std::size_t c) const { return mWallDistance[c]; }
+
     /// Axial slabs: layer of cell c counted from the inlet, and the number of layers.
     int layer(std::size_t c) const { return mIjk[c][2] - mK0; }
     int layers() const { return mLayers; }
@@ -69,6 +75,8 @@ public:
     double layerHeight(int l) const; ///< h, or less for the top layer
 
 private:
+    void computeWalls(int nx, int ny);
+
     Region mRegion;
     double mH;
     Vec3 mOrigin; ///< low corner of cell (0, 0, 0)
@@ -79,6 +87,7 @@ private:
     std::vector<double> mOpen;
     std::vector<std::array<std::int32_t, 6>> mNeighbors;
     std::vector<std::array<double, 6>> mFace;
+    std::vector<double> mWallArea, mWallDistance;
     struct Index; // the OpenVDB tree
     std::unique_ptr<Index> mIndex;
 };

@@ -1,0 +1,463 @@
+// The 3D volume-averaged model A (docs/fluid.md, "volume_averaged"). Per cell c of open
+// volume V_c, with y = eps u (u interstitial):
+//   d(eps u)/dt = -div(eps u u) + div(eps nu grad u) - (eps/rho) grad p + eps g - f/rho
+//   d eps/dt + div(eps u) = 0
+// Fractional step over one fluid step dt: ARKStep integrates the momentum with p frozen
+// (viscous part implicit), then the projection solves
+//   sum_f (a_f h eps_f) (phi_n - phi_c) = (rho/dt) [sum_f F*_f + V_c (eps' - eps)/dt]
+// with SUNDIALS PCG, corrects the face fluxes exactly and the cell velocities with the cell
+// gradient, and p += phi. Inlet: uniform superficial velocity; outlet: p = 0; walls: no slip.
+#include "../model.hpp"
+
+#include <arkode/arkode_arkstep.h>
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_pcg.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pellet::fluid {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+void check(int flag, const char* what)
+{
+    if (flag < 0)
+        throw std::runtime_error(std::string("volume_averaged: SUNDIALS ") + what + " failed (" + std::to_string(flag) +
+                                 ")");
+}
+
+class VolumeAveraged final : public FluidModel {
+public:
+    explicit VolumeAveraged(const VolumeAveragedSettings& s) : mSettings(s)
+    {
+        check(SUNContext_Create(nullptr, &mCtx), "context");
+    }
+    ~VolumeAveraged() override
+    {
+        if (mArk) ARKStepFree(&mArk);
+        if (mGmres) SUNLinSolFree(mGmres);
+        if (mPcg) SUNLinSolFree(mPcg);
+        for (N_Vector v : {mY, mPhi, mRhs})
+            if (v) N_VDestroy(v);
+        SUNContext_Free(&mCtx);
+    }
+    std::string name() const override { return "volume_averaged"; }
+
+    void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
+    {
+        mGrid = &grid;
+        mFluid = fluid;
+        const std::size_t n = grid.size();
+        mEps.assign(n, 1.0);
+        mU.assign(n, Vec3{0.0, 0.0, fluid.superficialVelocity(t)});
+        mP.assign(n, 0.0);
+        mFlux.assign(n, {0.0, 0.0, 0.0});
+        mDrag.assign(n, Vec3{});
+        // Hydrostatic start: p = rho g . (x - x_outlet) makes the first step quiet.
+        const double top = grid.region().zMax;
+        for (std::size_t c = 0; c < n; ++c) mP[c] = fluid.density * fluid.gravity.z * (grid.center(c).z - top);
+        setInitialFluxes(t);
+        mY = N_VNew_Serial(sunindextype(3 * n), mCtx);
+        mPhi = N_VNew_Serial(sunindextype(n), mCtx);
+        mRhs = N_VNew_Serial(sunindextype(n), mCtx);
+        packState();
+        mArk = ARKStepCreate(explicitRhs, implicitRhs, t, mY, mCtx);
+        if (!mArk) throw std::runtime_error("volume_averaged: ARKStepCreate failed");
+        check(ARKStepSetUserData(mArk, this), "ARKStepSetUserData");
+        check(ARKStepSStolerances(mArk, mSettings.relativeTolerance, mSettings.absoluteTolerance), "tolerances");
+        check(N_VEnableFusedOps_Serial(mY, SUNTRUE), "fused vector operations");
+        mGmres = SUNLinSol_SPGMR(mY, SUN_PREC_LEFT, 10, mCtx);
+        // Classical Gram-Schmidt: one fused multi-dot per Krylov vector (the modified one's
+        // separate dot products took 40 % of the predictor).
+        check(SUNLinSol_SPGMRSetGSType(mGmres, SUN_CLASSICAL_GS), "GMRES Gram-Schmidt");
+        check(ARKStepSetLinearSolver(mArk, mGmres, nullptr), "ARKStepSetLinearSolver");
+        check(ARKStepSetLinear(mArk, 0), "ARKStepSetLinear"); // the implicit (viscous) part is linear
+        check(ARKStepSetPreconditioner(mArk, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
+        check(ARKStepSetMaxNumSteps(mArk, 100000), "ARKStepSetMaxNumSteps");
+        mPcg = SUNLinSol_PCG(mPhi, SUN_PREC_LEFT, 1000, mCtx);
+        check(SUNLinSolSetATimes(mPcg, this, poissonTimes), "PCG ATimes");
+        check(SUNLinSolSetPreconditioner(mPcg, this, nullptr, poissonJacobi), "PCG preconditioner");
+        check(SUNLinSolInitialize(mPcg), "PCG initialize");
+        buildPoisson();
+        updateFields(fields);
+    }
+
+    ModelReport advance(const Grid& grid, const FluidProperties& fluid, double t, double dt, const ExchangeState& ex,
+                        CellFields& fields) override
+    {
+        ModelReport report;
+        if (dt <= 0.0) return report;
+        mFluid = fluid;
+        const std::size_t n = grid.size();
+        const std::vector<double>& epsOld = *ex.previousVoidFraction;
+        mEps = *ex.voidFraction;
+        for (std::size_t c = 0; c < n; ++c) mDrag[c] = (*ex.dragOnParticles)[c];
+        mTime = t;
+        buildPoisson(); // eps changed
+
+        auto t0 = Clock::now();
+        packState();
+        check(ARKStepReInit(mArk, explicitRhs, implicitRhs, t, mY), "ARKStepReInit");
+        check(ARKStepSetStopTime(mArk, t + dt), "ARKStepSetStopTime");
+        // ReInit forgets the step size; without this each fluid step restarts from a tiny one.
+        if (mLastStep > 0.0) check(ARKStepSetInitStep(mArk, std::min(mLastStep, dt)), "ARKStepSetInitStep");
+        double reached = t;
+        check(ARKStepEvolve(mArk, t + dt, mY, &reached, ARK_NORMAL), "ARKStepEvolve");
+        long steps = 0, explicitEvals = 0, implicitEvals = 0, linearIterations = 0;
+        ARKStepGetNumSteps(mArk, &steps);
+        ARKStepGetNumRhsEvals(mArk, &explicitEvals, &implicitEvals);
+        ARKStepGetNumLinIters(mArk, &linearIterations);
+        ARKStepGetLastStep(mArk, &mLastStep);
+        report.predictorSteps = int(steps);
+        report.predictorEvaluations = int(explicitEvals + implicitEvals);
+        report.predictorLinearIterations = int(linearIterations);
+        unpackState();
+        report.predictorSeconds = since(t0);
+
+        t0 = Clock::now();
+        report.iterations = project(t + dt, dt, epsOld);
+        report.pressureSeconds = since(t0);
+        report.continuityResidual = continuityResidual(t + dt, dt, epsOld);
+        report.superficialVelocity = fluid.superficialVelocity(t + dt);
+        report.pressureDrop = pressureDrop();
+        updateFields(fields);
+        return report;
+    }
+
+private:
+    // --- geometry helpers -------------------------------------------------------------
+    double area() const { return mGrid->cellSize() * mGrid->cellSize(); }
+    /// Cross-section fraction of cell c (the open fraction of its axial faces).
+    double section(std::size_t c) const
+    {
+        return mGrid->openFraction()[c] * mGrid->cellSize() / mGrid->layerHeight(mGrid->layer(c));
+    }
+    bool bottom(std::size_t c) const { return mGrid->layer(c) == 0; }
+    bool topLayer(std::size_t c) const { return mGrid->layer(c) == mGrid->layers() - 1; }
+    Vec3 inflowVelocity(std::size_t c, double t) const { return {0.0, 0.0, mFluid.superficialVelocity(t) / mEps[c]}; }
+
+    void setInitialFluxes(double t)
+    {
+        for (std::size_t c = 0; c < mGrid->size(); ++c) mFlux[c] = {0.0, 0.0, 0.0};
+        for (std::size_t c = 0; c < mGrid->size(); ++c)
+            if (mGrid->neighbors(c)[5] >= 0 || topLayer(c))
+                mFlux[c][2] = mFluid.superficialVelocity(t) * section(c) * area();
+    }
+
+    void packState()
+    {
+        double* y = N_VGetArrayPointer(mY);
+        for (std::size_t c = 0; c < mGrid->size(); ++c)
+            for (int d = 0; d < 3; ++d) y[3 * c + std::size_t(d)] = mEps[c] * mU[c][d];
+    }
+    void unpackState()
+    {
+        const double* y = N_VGetArrayPointer(mY);
+        for (std::size_t c = 0; c < mGrid->size(); ++c)
+            for (int d = 0; d < 3; ++d) mU[c][d] = y[3 * c + std::size_t(d)] / mEps[c];
+    }
+
+    // --- momentum: explicit part (advection, pressure, gravity, exchanged drag) ---------
+    static int explicitRhs(sunrealtype t, N_Vector yv, N_Vector dv, void* self)
+    {
+        static_cast<VolumeAveraged*>(self)->explicitPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv));
+        return 0;
+    }
+    void explicitPart(double t, const double* y, double* dy)
+    {
+        const Grid& g = *mGrid;
+        const std::size_t n = g.size();
+        const double rho = mFluid.density;
+        auto u = [&](std::size_t c) { return Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]} * (1.0 / mEps[c]); };
+        for (std::size_t c = 0; c < n; ++c) {
+            Vec3 r =
+                mEps[c] * mFluid.gravity - (mEps[c] / rho) * mGradP[c] - (1.0 / (rho * g.openVolume(c))) * mDrag[c];
+            // Upwind advection with the last projected face fluxes (volume fluxes of eps u).
+            Vec3 adv;
+            for (int d = 0; d < 3; ++d) {
+                const double out = mFlux[c][std::size_t(d)];
+                const auto up = g.neighbors(c)[std::size_t(2 * d + 1)];
+                if (up >= 0 || (d == 2 && topLayer(c)))
+                    adv += out * (out > 0 ? u(c) : (up >= 0 ? u(std::size_t(up)) : u(c)));
+                const auto down = g.neighbors(c)[std::size_t(2 * d)];
+                if (down >= 0) {
+                    const double in = mFlux[std::size_t(down)][std::size_t(d)];
+                    adv -= in * (in > 0 ? u(std::size_t(down)) : u(c));
+                } else if (d == 2 && bottom(c)) {
+                    adv -= mFluid.superficialVelocity(t) * section(c) * area() * inflowVelocity(c, t);
+                }
+            }
+            r -= (1.0 / g.openVolume(c)) * adv;
+            for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = r[d];
+        }
+    }
+
+    // --- momentum: implicit part (viscous, no slip at walls, inflow Dirichlet) ----------
+    static int implicitRhs(sunrealtype t, N_Vector yv, N_Vector dv, void* self)
+    {
+        static_cast<VolumeAveraged*>(self)->viscousPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), true);
+        return 0;
+    }
+    /// d(eps u)/dt from div(eps nu grad u) (withEps) or nu lap u per cell (for div tau).
+    void viscousPart(double t, const double* y, double* dy, bool withEps) const
+    {
+        const Grid& g = *mGrid;
+        const double h = g.cellSize(), nu = mFluid.viscosity / mFluid.density;
+        auto u = [&](std::size_t c) { return Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]} * (1.0 / mEps[c]); };
+        for (std::size_t c = 0; c < g.size(); ++c) {
+            const Vec3 uc = u(c);
+            Vec3 sum;
+            for (int f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[std::size_t(f)];
+                const double open = nb >= 0 ? g.faceFraction(c, f) : 0.0;
+                if (nb >= 0) {
+                    const double e = withEps ? 0.5 * (mEps[c] + mEps[std::size_t(nb)]) : 1.0;
+                    sum += (nu * e * open * area() / h) * (u(std::size_t(nb)) - uc);
+                }
+                if (f == 4 && bottom(c)) { // the inlet
+                    const double ec = withEps ? mEps[c] : 1.0;
+                    sum += (nu * ec * section(c) * area() / (0.5 * h)) * (inflowVelocity(c, t) - uc);
+                }
+            }
+            // No slip on the lateral wall: its area in the cell, at its distance from the centre.
+            if (g.wallArea(c) > 0.0) sum -= (nu * (withEps ? mEps[c] : 1.0) * g.wallArea(c) / g.wallDistance(c)) * uc;
+            for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = sum[d] / g.openVolume(c);
+        }
+    }
+
+    /// Jacobi preconditioner of I - gamma J for the viscous part: the diagonal of J is
+    /// -(sum of the cell's viscous coefficients) / (V_c eps_c), the same for every component.
+    static int viscousSetup(sunrealtype, N_Vector, N_Vector, sunbooleantype, sunbooleantype* jcur, sunrealtype,
+                            void* self)
+    {
+        auto& m = *static_cast<VolumeAveraged*>(self);
+        const Grid& g = *m.mGrid;
+        const double h = g.cellSize(), nu = m.mFluid.viscosity / m.mFluid.density;
+        m.mViscousDiag.resize(g.size());
+        for (std::size_t c = 0; c < g.size(); ++c) {
+            double k = 0.0;
+            for (int f = 0; f < 6; ++f)
+                if (const auto nb = g.neighbors(c)[std::size_t(f)]; nb >= 0)
+                    k += nu * 0.5 * (m.mEps[c] + m.mEps[std::size_t(nb)]) * g.faceFraction(c, f) * m.area() / h;
+            if (m.bottom(c)) k += nu * m.mEps[c] * m.section(c) * m.area() / (0.5 * h);
+            if (g.wallArea(c) > 0.0) k += nu * m.mEps[c] * g.wallArea(c) / g.wallDistance(c);
+            m.mViscousDiag[c] = -k / (g.openVolume(c) * m.mEps[c]);
+        }
+        *jcur = SUNTRUE;
+        return 0;
+    }
+    static int viscousJacobi(sunrealtype, N_Vector, N_Vector, N_Vector r, N_Vector z, sunrealtype gamma, sunrealtype,
+                             int, void* self)
+    {
+        auto& m = *static_cast<VolumeAveraged*>(self);
+        const double* a = N_VGetArrayPointer(r);
+        double* b = N_VGetArrayPointer(z);
+        for (std::size_t c = 0; c < m.mGrid->size(); ++c) {
+            const double inv = 1.0 / (1.0 - gamma * m.mViscousDiag[c]);
+            for (std::size_t d = 0; d < 3; ++d) b[3 * c + d] = a[3 * c + d] * inv;
+        }
+        return 0;
+    }
+
+    // --- projection ------------------------------------------------------------------
+    /// Coefficients a_f h eps_f of the pressure equation (and the outlet's Dirichlet one).
+    void buildPoisson()
+    {
+        const Grid& g = *mGrid;
+        const std::size_t n = g.size();
+        const double h = g.cellSize();
+        mCoef.assign(n, {0, 0, 0, 0, 0, 0});
+        mOutlet.assign(n, 0.0);
+        mDiag.assign(n, 0.0);
+        for (std::size_t c = 0; c < n; ++c) {
+            for (int f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[std::size_t(f)];
+                if (nb < 0) continue;
+                mCoef[c][std::size_t(f)] = g.faceFraction(c, f) * area() / h * 0.5 * (mEps[c] + mEps[std::size_t(nb)]);
+                mDiag[c] += mCoef[c][std::size_t(f)];
+            }
+            if (topLayer(c)) mDiag[c] += (mOutlet[c] = section(c) * area() / (0.5 * h) * mEps[c]);
+        }
+    }
+    static int poissonTimes(void* self, N_Vector v, N_Vector z)
+    {
+        auto& m = *static_cast<VolumeAveraged*>(self);
+        const double* x = N_VGetArrayPointer(v);
+        double* y = N_VGetArrayPointer(z);
+        for (std::size_t c = 0; c < m.mGrid->size(); ++c) {
+            double s = m.mDiag[c] * x[c];
+            for (int f = 0; f < 6; ++f)
+                if (const auto nb = m.mGrid->neighbors(c)[std::size_t(f)]; nb >= 0)
+                    s -= m.mCoef[c][std::size_t(f)] * x[nb];
+            y[c] = s;
+        }
+        return 0;
+    }
+    /// Jacobi preconditioner. (A line preconditioner along the axis, tried, cut the iterations
+    /// by 16 % only and cost more time: the conditioning comes from the cut cells.)
+    static int poissonJacobi(void* self, N_Vector r, N_Vector z, sunrealtype, int)
+    {
+        auto& m = *static_cast<VolumeAveraged*>(self);
+        const double* a = N_VGetArrayPointer(r);
+        double* b = N_VGetArrayPointer(z);
+        for (std::size_t c = 0; c < m.mGrid->size(); ++c) b[c] = a[c] / m.mDiag[c];
+        return 0;
+    }
+    /// Cell gradient of a cell field: the mean of the two face differences per direction
+    /// (one-sided at walls and the inlet, the outlet's p = 0 h/2 above the top cells).
+    Vec3 cellGradient(const std::vector<double>& q, std::size_t c) const
+    {
+        const Grid& g = *mGrid;
+        const double h = g.cellSize();
+        Vec3 grad;
+        for (int d = 0; d < 3; ++d) {
+            const auto lo = g.neighbors(c)[std::size_t(2 * d)], hi = g.neighbors(c)[std::size_t(2 * d + 1)];
+            double sum = 0.0;
+            int count = 0;
+            if (lo >= 0) sum += (q[c] - q[std::size_t(lo)]) / h, ++count;
+            if (hi >= 0)
+                sum += (q[std::size_t(hi)] - q[c]) / h, ++count;
+            else if (d == 2 && topLayer(c))
+                sum += (0.0 - q[c]) / (0.5 * h), ++count;
+            grad[d] = count ? sum / count : 0.0;
+        }
+        return grad;
+    }
+
+    /// Face fluxes from u* with the Rhie-Chow correction, the pressure equation, the
+    /// corrections. Returns the PCG iterations.
+    int project(double t, double dt, const std::vector<double>& epsOld)
+    {
+        const Grid& g = *mGrid;
+        const std::size_t n = g.size();
+        const double h = g.cellSize(), rho = mFluid.density;
+        for (std::size_t c = 0; c < n; ++c)
+            for (int d = 0; d < 3; ++d) {
+                const auto nb = g.neighbors(c)[std::size_t(2 * d + 1)];
+                if (nb >= 0) {
+                    const auto m = std::size_t(nb);
+                    const double e = 0.5 * (mEps[c] + mEps[m]);
+                    const double un = 0.5 * (mU[c][d] + mU[m][d]);
+                    const double rc = (dt / rho) * (0.5 * (mGradP[c][d] + mGradP[m][d]) - (mP[m] - mP[c]) / h);
+                    mFlux[c][std::size_t(d)] = g.faceFraction(c, 2 * d + 1) * area() * e * (un + rc);
+                } else if (d == 2 && topLayer(c)) {
+                    mFlux[c][2] = section(c) * area() * mEps[c] * mU[c].z;
+                } else {
+                    mFlux[c][std::size_t(d)] = 0.0;
+                }
+            }
+        double* b = N_VGetArrayPointer(mRhs);
+        double bnorm = 0.0;
+        for (std::size_t c = 0; c < n; ++c) {
+            b[c] = -(rho / dt) * divergence(c, t, dt, epsOld);
+            bnorm += b[c] * b[c];
+        }
+        N_VConst(0.0, mPhi);
+        check(SUNLinSolSetup(mPcg, nullptr), "PCG setup");
+        const int flag = SUNLinSolSolve(mPcg, nullptr, mPhi, mRhs, mSettings.pressureTolerance * std::sqrt(bnorm));
+        if (flag != SUNLS_SUCCESS && flag != SUNLS_RES_REDUCED)
+            throw std::runtime_error("volume_averaged: the pressure solve failed (flag " + std::to_string(flag) + ")");
+        const double* phi = N_VGetArrayPointer(mPhi);
+        std::vector<double> phiv(phi, phi + n);
+        for (std::size_t c = 0; c < n; ++c) {
+            for (int d = 0; d < 3; ++d) {
+                const auto nb = g.neighbors(c)[std::size_t(2 * d + 1)];
+                if (nb >= 0)
+                    mFlux[c][std::size_t(d)] -=
+                        (dt / rho) * mCoef[c][std::size_t(2 * d + 1)] * (phiv[std::size_t(nb)] - phiv[c]);
+                else if (d == 2 && topLayer(c))
+                    mFlux[c][2] -= (dt / rho) * mOutlet[c] * (0.0 - phiv[c]);
+            }
+        }
+        for (std::size_t c = 0; c < n; ++c) mU[c] -= (dt / rho) * cellGradient(phiv, c);
+        for (std::size_t c = 0; c < n; ++c) mP[c] += phiv[c];
+        return int(SUNLinSolNumIters(mPcg));
+    }
+
+    /// Net outflow of eps u from cell c plus V_c d eps/dt [m^3/s].
+    double divergence(std::size_t c, double t, double dt, const std::vector<double>& epsOld) const
+    {
+        const Grid& g = *mGrid;
+        double div = mFlux[c][0] + mFlux[c][1] + mFlux[c][2];
+        for (int d = 0; d < 3; ++d) {
+            const auto lo = g.neighbors(c)[std::size_t(2 * d)];
+            if (lo >= 0)
+                div -= mFlux[std::size_t(lo)][std::size_t(d)];
+            else if (d == 2 && bottom(c))
+                div -= mFluid.superficialVelocity(t) * section(c) * area();
+        }
+        if (mSettings.voidFractionRate) div += g.openVolume(c) * (mEps[c] - epsOld[c]) / dt;
+        return div;
+    }
+
+    double continuityResidual(double t, double dt, const std::vector<double>& epsOld) const
+    {
+        double worst = 0.0;
+        for (std::size_t c = 0; c < mGrid->size(); ++c) worst = std::max(worst, std::abs(divergence(c, t, dt, epsOld)));
+        const double inflow = std::max(1e-30, mFluid.superficialVelocity(t) * mGrid->region().crossSection());
+        return worst / inflow;
+    }
+
+    double pressureDrop() const
+    {
+        // Inlet pressure: the bottom cells extrapolated h/2 down, area-weighted; minus the
+        // hydrostatic column, p(outlet) = 0.
+        double sum = 0.0, weight = 0.0;
+        for (std::size_t c = 0; c < mGrid->size(); ++c)
+            if (bottom(c)) {
+                const double w = section(c);
+                sum += w * (mP[c] - 0.5 * mGrid->cellSize() * mGradP[c].z);
+                weight += w;
+            }
+        const double L = mGrid->region().zMax - mGrid->region().zMin;
+        return sum / weight + mFluid.density * mFluid.gravity.z * L;
+    }
+
+    void updateFields(CellFields& fields)
+    {
+        const std::size_t n = mGrid->size();
+        mGradP.resize(n);
+        for (std::size_t c = 0; c < n; ++c) mGradP[c] = cellGradient(mP, c);
+        fields.velocity = mU;
+        fields.pressureGradient = mGradP;
+        // div tau = mu lap u, from the same stencil without eps.
+        std::vector<double> y(3 * n), lap(3 * n);
+        for (std::size_t c = 0; c < n; ++c)
+            for (int d = 0; d < 3; ++d) y[3 * c + std::size_t(d)] = mEps[c] * mU[c][d];
+        viscousPart(mTime, y.data(), lap.data(), false);
+        fields.viscousStress.resize(n);
+        for (std::size_t c = 0; c < n; ++c)
+            fields.viscousStress[c] = mFluid.density * Vec3{lap[3 * c], lap[3 * c + 1], lap[3 * c + 2]};
+    }
+
+    VolumeAveragedSettings mSettings;
+    SUNContext mCtx = nullptr;
+    void* mArk = nullptr;
+    SUNLinearSolver mGmres = nullptr, mPcg = nullptr;
+    N_Vector mY = nullptr, mPhi = nullptr, mRhs = nullptr;
+    const Grid* mGrid = nullptr;
+    FluidProperties mFluid;
+    double mTime = 0.0, mLastStep = 0.0;
+    std::vector<double> mEps, mP, mDiag, mOutlet, mViscousDiag;
+    std::vector<Vec3> mU, mGradP, mDrag;
+    std::vector<std::array<double, 3>> mFlux; ///< volume fluxes of eps u through the +x, +y, +z faces [m^3/s]
+    std::vector<std::array<double, 6>> mCoef; ///< a_f h eps_f per face
+};
+
+} // namespace
+
+std::unique_ptr<FluidModel> makeVolumeAveragedModel(const VolumeAveragedSettings& settings)
+{
+    return std::make_unique<VolumeAveraged>(settings);
+}
+
+} // namespace pellet::fluid

@@ -1,0 +1,88 @@
+// The volume-averaged model in the empty pipe: laminar Poiseuille flow (profile and pressure
+// drop) and mass conservation to the solver's tolerance.
+#include "pellet/fluid/view.hpp"
+#include "scene.hpp"
+#include "session.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <iostream>
+
+using namespace pellet;
+
+namespace {
+
+const char* kEmptyPipe = R"(
+[[material]]
+name = "glass"
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+density = 2330
+[[insert]]
+type = "particle"          # a tiny fixed sphere at the outlet: a scene needs one
+material = "glass"
+position = [0.0, 0.0, 0.198]
+radius = 0.2e-3
+fixed = true
+[fluid]
+model = "volume_averaged"
+viscosity = 0.2            # Re_D = 1.3: developed within a diameter, steady after 0.2 s (R^2/5.8 nu = 0.14 s)
+region = "cylinder"
+radius = 0.0127
+bottom = 0.0
+top = 0.2
+cell_size = 2.54e-3
+inlet_velocity = 0.01
+ramp_time = 0.0
+coupling_interval = 100
+forces = []
+[time]
+dt = 1e-4
+accept_large_dt = true
+[[stage]]
+duration = 1.0
+)";
+
+} // namespace
+
+TEST(VolumeAveraged, LaminarPipeFlowIsPoiseuille)
+{
+    Scene s = loadSceneText(kEmptyPipe, "pipe.toml", builtinRegistry());
+    prepareScene(s, false);
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    const auto* fluid = dynamic_cast<const fluid::FluidView*>(w.plugins.back().get());
+    ASSERT_NE(fluid, nullptr);
+    const fluid::Grid& g = fluid->grid();
+    const double R = 0.0127, U = 0.01;
+    // Axial velocity at mid-height against 2 U (1 - r^2/R^2), over the cells that are whole.
+    double worst = 0.0, flow = 0.0;
+    for (std::size_t c = 0; c < g.size(); ++c) {
+        if (g.layer(c) != g.layers() / 2) continue;
+        const Vec3 x = g.center(c);
+        const double r = std::hypot(x.x, x.y);
+        flow += fluid->velocity()[c].z * g.openVolume(c) / g.layerHeight(g.layer(c));
+        if (std::getenv("PELLET_DEBUG"))
+            std::cout << r << " " << g.openFraction()[c] << " " << fluid->velocity()[c].z << "\n";
+        if (g.openFraction()[c] < 0.999) continue;
+        const double exact = 2.0 * U * (1.0 - r * r / (R * R));
+        worst = std::max(worst, std::abs(fluid->velocity()[c].z - exact));
+    }
+    EXPECT_NEAR(flow, U * 3.14159265358979 * R * R, 1e-6 * U * R * R) << "mass flux through the mid section";
+    EXPECT_LT(worst, 0.05 * 2.0 * U) << "profile error, of the centre-line velocity";
+    // The developed pressure gradient at mid-height, hydrostatic part removed: 8 mu U / R^2.
+    double gradient = 0.0, weight = 0.0;
+    for (std::size_t c = 0; c < g.size(); ++c)
+        if (g.layer(c) == g.layers() / 2) {
+            gradient += g.openFraction()[c] * (fluid->pressureGradient()[c].z + 1000.0 * 9.81);
+            weight += g.openFraction()[c];
+        }
+    const double hagenPoiseuille = 8.0 * 0.2 * U / (R * R);
+    // 10 cells across: the cut-cell wall treatment gives 7 % (docs/fluid.md, "volume_averaged").
+    EXPECT_NEAR(-gradient / weight, hagenPoiseuille, 0.1 * hagenPoiseuille);
+    std::cout << "dp/dz " << -gradient / weight << " Pa/m (Hagen-Poiseuille " << hagenPoiseuille << "), profile error "
+              << worst / (2 * U) << " of the centre-line velocity\n";
+    EXPECT_LT(w.probes.at("fluid/continuity_residual"), 1e-6);
+}
