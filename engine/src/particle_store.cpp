@@ -22,7 +22,7 @@ ParticleId ParticleStore::add(const ParticleInit& p)
     material.push_back(p.material);
     flags.push_back(p.flags);
     if (mImplicitForceEnabled) {
-        implicitForce.rate.push_back(0.0);
+        implicitForce.coefficient.push_back(0.0);
         implicitForce.target.push_back({});
         implicitForce.impulse.push_back({});
     }
@@ -44,7 +44,7 @@ void ParticleStore::permute(std::span<const std::uint32_t> newToOld)
     permuteColumn(material, newToOld);
     permuteColumn(flags, newToOld);
     if (mImplicitForceEnabled) {
-        permuteColumn(implicitForce.rate, newToOld);
+        permuteColumn(implicitForce.coefficient, newToOld);
         permuteColumn(implicitForce.target, newToOld);
         permuteColumn(implicitForce.impulse, newToOld);
     }
@@ -53,7 +53,7 @@ void ParticleStore::permute(std::span<const std::uint32_t> newToOld)
 void ParticleStore::enableImplicitForce()
 {
     mImplicitForceEnabled = true;
-    implicitForce.rate.resize(size(), 0.0);
+    implicitForce.coefficient.resize(size(), 0.0);
     implicitForce.target.resize(size());
     implicitForce.impulse.resize(size());
 }

@@ -531,18 +531,22 @@ void World::computeForces()
 
 namespace {
 
-/// v += h F/m, with the store's implicit linear force (if enabled) taken at the new velocity:
-/// v' = (v + h F/m + h k u) / (1 + h k), whose impulse h k (u - v') m is recorded.
+/// v += h F/m, with the store's implicit linear force K (u - v) (if enabled) taken at the new
+/// velocity: v' = (v + h F/m + h (K/m) u) / (1 + h K/m); its impulse h K (u - v') is recorded.
+/// A fixed particle keeps its velocity but still records the impulse (a frozen bed's drag).
 inline void kick(ParticleStore& P, std::size_t i, double h, bool implicit)
 {
+    const bool fixed = (P.flags[i] & kFlagFixed) != 0;
     if (!implicit) {
-        P.velocity[i] += (h * P.invMass[i]) * P.force[i];
+        if (!fixed) P.velocity[i] += (h * P.invMass[i]) * P.force[i];
         return;
     }
     auto& f = P.implicitForce;
-    const double hk = h * f.rate[i];
-    P.velocity[i] = (1.0 / (1.0 + hk)) * (P.velocity[i] + (h * P.invMass[i]) * P.force[i] + hk * f.target[i]);
-    f.impulse[i] += (hk / P.invMass[i]) * (f.target[i] - P.velocity[i]);
+    if (!fixed) {
+        const double hk = h * f.coefficient[i] * P.invMass[i];
+        P.velocity[i] = (1.0 / (1.0 + hk)) * (P.velocity[i] + (h * P.invMass[i]) * P.force[i] + hk * f.target[i]);
+    }
+    f.impulse[i] += (h * f.coefficient[i]) * (f.target[i] - P.velocity[i]);
 }
 
 } // namespace
@@ -557,8 +561,8 @@ void World::firstHalfKick(double& maxDisplacement2)
         tbb::blocked_range<std::size_t>(0, P.size(), kGrain), 0.0,
         [&](const tbb::blocked_range<std::size_t>& r, double m) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                if (P.flags[i] & kFlagFixed) continue;
                 kick(P, i, h, implicit);
+                if (P.flags[i] & kFlagFixed) continue;
                 P.position[i] += dt * P.velocity[i];
                 P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
                 m = std::max(m, norm2(P.position[i] - ref[i]));
@@ -577,10 +581,8 @@ bool World::secondHalfKick()
         tbb::blocked_range<std::size_t>(0, P.size(), kGrain), true,
         [&](const tbb::blocked_range<std::size_t>& r, bool ok) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                if (!(P.flags[i] & kFlagFixed)) {
-                    kick(P, i, h, implicit);
-                    P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
-                }
+                kick(P, i, h, implicit);
+                if (!(P.flags[i] & kFlagFixed)) P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
                 ok = ok && isFinite(P.velocity[i]) && isFinite(P.omega[i]) && isFinite(P.position[i]);
             }
             return ok;

@@ -58,6 +58,21 @@ public:
     const std::vector<double>& voidFraction() const override { return mEpsCurrent; }
     const std::vector<Vec3>& velocity() const override { return mFields.velocity; }
     const std::vector<Vec3>& pressureGradient() const override { return mFields.pressureGradient; }
+    FluidTimings timings() const override
+    {
+        FluidTimings t;
+        t.deposit = mVoids->depositSeconds();
+        t.filter = mVoids->filterSeconds();
+        t.exchange = mSeconds.exchange; // spreading and sampling, their filters apart
+        t.predictor = mSeconds.predictor;
+        t.pressure = mSeconds.pressure;
+        t.interpolation = mSeconds.interpolation;
+        t.fluidSteps = mFluidSteps;
+        t.demSteps = mDemSteps;
+        t.cells = mGrid->size();
+        t.particles = mParticles;
+        return t;
+    }
     ForcePhase forcePhase() const override { return ForcePhase::AfterContacts; }
 
     void setup(World& w, bool /*restarting*/) override
@@ -87,7 +102,16 @@ public:
 
     void addForces(World& w) override
     {
+        const auto t0 = Clock::now();
+        addFluidForces(w);
+        mSeconds.interpolation += since(t0);
+        ++mDemSteps;
+    }
+
+    void addFluidForces(World& w)
+    {
         auto& P = w.particles;
+        mParticles = P.size();
         const std::size_t n = P.size();
         const double alpha = std::min(1.0, double(w.step - mLastFluidStep) / mSettings.interval);
         mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
@@ -117,9 +141,8 @@ public:
             if (!std::isfinite(mFhat[i]) || mFhat[i] < 0.0)
                 throw StepFailure("drag law '" + mLaw.name + "' returned " + std::to_string(mFhat[i]) +
                                   " at eps = " + std::to_string(mEpsP[i]) + ", Re = " + std::to_string(mRe[i]));
-            // F_d = 3 pi mu d eps Fhat (u - v) (model A), as a rate on the effective mass.
-            const double k = 3.0 * std::numbers::pi * mFluid.viscosity * mD[i] * mEpsP[i] * mFhat[i];
-            F.rate[i] = k * P.invMass[i];
+            // F_d = 3 pi mu d eps Fhat (u - v) (model A).
+            F.coefficient[i] = 3.0 * std::numbers::pi * mFluid.viscosity * mD[i] * mEpsP[i] * mFhat[i];
             F.target[i] = mSlipTarget[i];
         }
     }
@@ -130,6 +153,7 @@ public:
         auto& P = w.particles;
         const double interval = double(w.step - mLastFluidStep) * w.settings.dt;
         auto t0 = Clock::now();
+        const double filterBefore = mVoids->filterSeconds();
         // The drag the fluid gave each particle over the interval, spread with the weights of
         // the last map: the cells' sum is the particles' sum, to round-off.
         mMeanDrag.assign(P.size(), Vec3{});
@@ -139,7 +163,7 @@ public:
                 P.implicitForce.impulse[i] = {};
             }
         mVoids->spread(mMeanDrag, mCellDrag);
-        mSeconds.exchange += since(t0);
+        mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
         t0 = Clock::now();
         mVoids->map(P.position, P.radius);
@@ -185,11 +209,12 @@ private:
     void prepareSampling()
     {
         auto t0 = Clock::now();
+        const double filterBefore = mVoids->filterSeconds();
         mSampledPressureGradient = mFields.pressureGradient;
         mVoids->adjoint(mSampledPressureGradient);
         mSampledViscousStress = mFields.viscousStress;
         if (mSettings.forces.viscousStress && hasNonZero(mSampledViscousStress)) mVoids->adjoint(mSampledViscousStress);
-        mSeconds.exchange += since(t0);
+        mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
     }
     static bool hasNonZero(const std::vector<Vec3>& f)
     {
@@ -229,8 +254,10 @@ private:
     std::vector<double> mEpsP, mRe, mD, mFhat;
     std::vector<Vec3> mSlipTarget, mMeanDrag, mCellDrag, mSampledPressureGradient, mSampledViscousStress;
     std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
+    std::uint64_t mDemSteps = 0;
+    std::size_t mParticles = 0;
     struct {
-        double voidFraction = 0, model = 0, exchange = 0;
+        double voidFraction = 0, model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
     } mSeconds;
 };
 

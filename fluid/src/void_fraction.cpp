@@ -3,6 +3,7 @@
 #include "geometry.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -116,8 +117,14 @@ void VoidFraction::depositParticle(const Vec3& x, double r)
     mDeposit.start.push_back(std::uint32_t(mDeposit.cell.size()));
 }
 
+namespace {
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+} // namespace
+
 void VoidFraction::map(std::span<const Vec3> position, std::span<const double> radius)
 {
+    auto t0 = Clock::now();
     mDeposit.start.assign(1, 0);
     mDeposit.cell.clear();
     mDeposit.weight.clear();
@@ -128,7 +135,10 @@ void VoidFraction::map(std::span<const Vec3> position, std::span<const double> r
         for (std::uint32_t k = mDeposit.start[p]; k < mDeposit.start[p + 1]; ++k)
             mSolid[std::size_t(mDeposit.cell[k])] += v * mDeposit.weight[k];
     }
+    mDepositSeconds += since(t0);
+    t0 = Clock::now();
     if (mSettings.scheme == VoidScheme::Diffusion) filter(mSolid, mWarmVolume);
+    mFilterSeconds += since(t0);
     mClipped = 0;
     for (std::size_t c = 0; c < mSolid.size(); ++c) {
         const double eps = 1.0 - mSolid[c] / mGrid.openVolume(c);
@@ -143,7 +153,9 @@ void VoidFraction::spread(std::span<const Vec3> perParticle, std::vector<Vec3>& 
     for (std::size_t p = 0; p + 1 < mDeposit.start.size() && p < perParticle.size(); ++p)
         for (std::uint32_t k = mDeposit.start[p]; k < mDeposit.start[p + 1]; ++k)
             perCell[std::size_t(mDeposit.cell[k])] += mDeposit.weight[k] * perParticle[p];
+    auto t0 = Clock::now();
     if (mSettings.scheme == VoidScheme::Diffusion) filter(perCell, mWarmMomentum);
+    mFilterSeconds += since(t0);
 }
 
 void VoidFraction::adjoint(std::vector<Vec3>& field)
@@ -152,7 +164,9 @@ void VoidFraction::adjoint(std::vector<Vec3>& field)
     // One filter step maps amounts a -> V A^-1 a; its transpose maps a field g -> A^-1 V g,
     // which is the same step applied to the amount V g, divided by V.
     for (std::size_t c = 0; c < field.size(); ++c) field[c] = mGrid.openVolume(c) * field[c];
+    auto t0 = Clock::now();
     filter(field, mWarmField);
+    mFilterSeconds += since(t0);
     for (std::size_t c = 0; c < field.size(); ++c) field[c] = (1.0 / mGrid.openVolume(c)) * field[c];
 }
 

@@ -45,6 +45,9 @@ public:
     const std::vector<double>& solidVolume() const { return mSolid; }
     std::size_t clippedCells() const { return mClipped; }
     const Deposit& deposit() const { return mDeposit; }
+    /// Wall seconds spent depositing and filtering (volume, momentum and fields) so far.
+    double depositSeconds() const { return mDepositSeconds; }
+    double filterSeconds() const { return mFilterSeconds; }
 
     /// Spreads one vector per particle (a force) over cells with the same weights and filter
     /// as the volume; the cell sum equals the particle sum to round-off.
@@ -68,6 +71,7 @@ private:
     Deposit mDeposit;
     std::vector<double> mSolid, mEps;
     std::size_t mClipped = 0;
+    double mDepositSeconds = 0.0, mFilterSeconds = 0.0;
     // Each filter step's last solution, the next solve's first guess (the bed moves little
     // between fluid steps): one set for the volume, one for the momentum.
     template <class T> struct WarmStart {

@@ -369,6 +369,24 @@ int analyze(const std::string& path, double window, const std::string& heightDef
     return 0;
 }
 
+/// The fluid's line: seconds per fluid step of each phase, per active cell and per particle
+/// (interpolation: per DEM step and particle).
+void printFluidBench(const pellet::fluid::FluidTimings& t)
+{
+    const double steps = double(std::max<std::uint64_t>(1, t.fluidSteps));
+    const double cells = double(std::max<std::size_t>(1, t.cells)), np = double(std::max<std::size_t>(1, t.particles));
+    std::cout << std::setprecision(4) << "bench fluid cells=" << t.cells << " particles=" << t.particles
+              << " fluid_steps=" << t.fluidSteps;
+    const std::pair<const char*, double> phases[] = {{"deposit", t.deposit},   {"filter", t.filter},
+                                                     {"exchange", t.exchange}, {"predictor", t.predictor},
+                                                     {"pressure", t.pressure}};
+    for (const auto& [name, s] : phases)
+        std::cout << " " << name << "_ms=" << 1e3 * s / steps << " " << name << "_ns_per_cell=" << 1e9 * s / steps / cells
+                  << " " << name << "_ns_per_particle=" << 1e9 * s / steps / np;
+    std::cout << " interpolation_ns_per_particle_step="
+              << 1e9 * t.interpolation / double(std::max<std::uint64_t>(1, t.demSteps)) / np << std::endl;
+}
+
 /// One line per run: what the benchmark programs and the side-by-side script parse.
 int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat)
 {
@@ -386,6 +404,7 @@ int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int
         std::cout << " ns_total=" << 1e9 * r.loopSeconds / ps << " peak_mem_MB=" << double(u.ru_maxrss) / 1024.0
                   << " neighbor_builds=" << r.neighborBuilds << " contacts_final=" << r.finalTouchingPairs
                   << " ke_final=" << r.finalKineticEnergy << " hash=" << hex(r.stateHash) << std::endl;
+        if (r.fluid) printFluidBench(*r.fluid);
     }
     return 0;
 }

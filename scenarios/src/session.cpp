@@ -67,9 +67,12 @@ BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t ste
     World& w = *sc.world;
     std::vector<std::unique_ptr<Plugin>> kept;
     for (std::size_t k = 0; k < w.plugins.size(); ++k)
-        if (sc.pluginKinds[k] == PluginKind::Insertion || sc.pluginKinds[k] == PluginKind::BodyForce)
+        if (sc.pluginKinds[k] == PluginKind::Insertion || sc.pluginKinds[k] == PluginKind::BodyForce ||
+            sc.pluginKinds[k] == PluginKind::Fluid)
             kept.push_back(std::move(w.plugins[k]));
     w.plugins = std::move(kept);
+    for (auto& p : w.plugins) // the fluid builds its grid in setup(); insertions have run theirs
+        if (dynamic_cast<const fluid::FluidView*>(p.get())) p->setup(w, false);
     if (steps == 0) {
         double total = 0.0;
         for (const auto& st : sc.stages) total += st.duration;
@@ -91,6 +94,8 @@ BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t ste
     r.meanTouchingPairs = 0.5 * double(touchingBefore + r.finalTouchingPairs);
     r.finalKineticEnergy = w.kineticEnergy();
     r.stateHash = w.stateHash();
+    for (const auto& p : w.plugins)
+        if (const auto* f = dynamic_cast<const fluid::FluidView*>(p.get())) r.fluid = f->timings();
     return r;
 }
 

@@ -5,7 +5,10 @@
 
 #include "scene.hpp"
 
+#include "pellet/fluid/view.hpp"
+
 #include <filesystem>
+#include <optional>
 #include <optional>
 
 namespace pellet {
@@ -39,6 +42,7 @@ struct BenchResult {
     std::uint64_t neighborBuilds = 0;
     Profile profile; ///< of the loop
     std::uint64_t stateHash = 0;
+    std::optional<fluid::FluidTimings> fluid; ///< when the scene has a [fluid] table
 };
 
 /// Loads a scene, drops its output and checkpoint plugins, and times `steps` steps (0: the

@@ -120,3 +120,70 @@ TEST(FluidCoupling, FluidizedBedPressureDropCarriesTheBuoyantWeight)
     EXPECT_NEAR(sumDp / samples * area / weight, 1.0, 0.01);
     EXPECT_LT(std::abs(sumBottom / samples) / weight, 0.01) << "the bed rests on the bottom: not fluidized";
 }
+
+namespace {
+
+/// A frozen random bed in a box (fixed spheres, no gravity needed) under plug flow U: the
+/// pressure drop over the bed and the bed's void fraction.
+struct FrozenBed {
+    double pressureDrop = 0.0, voidFraction = 0.0, height = 0.0;
+};
+
+FrozenBed frozenBed(double U, const std::string& drag, double filter = 0.0235)
+{
+    const double width = 0.036, height = 0.18, r = 2.94e-3;
+    const int count = 420; // solid fraction 0.26 of the box: random insertion jams near 0.3
+    std::ostringstream text;
+    text << kMaterials << R"(
+[[insert]]
+type = "random"
+count = )" << count << R"(
+material = "glass"
+region = "box"
+min = [)" << -0.5 * width + r << ", " << -0.5 * width + r << ", " << r << R"(]
+max = [)" << 0.5 * width - r << ", " << 0.5 * width - r << ", " << height - r << R"(]
+distribution = "mono"
+diameter = 5.88e-3
+fixed = true
+[fluid]
+model = "plug"
+drag = ")" << drag << R"("
+region = "box"
+box_min = [)" << -0.5 * width << ", " << -0.5 * width << R"(, 0.0]
+box_max = [)" << 0.5 * width << ", " << 0.5 * width << R"(, 0.3]
+cell_size = 3e-3
+filter_length = )" << filter << R"(
+inlet_velocity = )" << U << R"(
+ramp_time = 0.0
+coupling_interval = 5
+[[stage]]
+duration = 1e-3
+)";
+    Scene s = load(text.str());
+    World& w = *s.world;
+    EXPECT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    FrozenBed b;
+    b.pressureDrop = w.probes.at("fluid/pressure_drop");
+    b.height = height;
+    b.voidFraction = 1.0 - count * 4.0 / 3.0 * pi * r * r * r / (width * width * height);
+    return b;
+}
+
+} // namespace
+
+TEST(FluidCoupling, FrozenBedPressureDropFollowsErgun)
+{
+    // verification.md §2.2: dp/L = 150 mu (1-eps)^2 U/(eps^3 d^2) + 1.75 rho (1-eps) U^2/(eps^3 d),
+    // here with the Ergun drag law itself: the test checks the chain deposit -> eps -> drag ->
+    // exchange -> layer balance -> dp. The filter is 4 d wide: with b = d and 3 d each sphere
+    // sees too much of its own volume and dp exceeds Ergun by 16-23 % and 5-9 % (docs/fluid.md).
+    for (const double U : {0.005, 0.02, 0.05, 0.13}) {
+        const FrozenBed b = frozenBed(U, "ergun");
+        const double e = b.voidFraction, d = 5.88e-3;
+        const double ergun = (150.0 * 1e-3 * (1 - e) * (1 - e) * U / (e * e * e * d * d) +
+                              1.75 * 1000.0 * (1 - e) * U * U / (e * e * e * d)) *
+                             b.height;
+        std::cout << "U = " << U << " m/s, eps = " << e << ": dp = " << b.pressureDrop << " Pa, Ergun " << ergun << " Pa\n";
+        EXPECT_NEAR(b.pressureDrop, ergun, 0.05 * ergun) << "U = " << U;
+    }
+}

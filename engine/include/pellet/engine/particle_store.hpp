@@ -48,12 +48,12 @@ struct ParticleStore {
     std::vector<std::uint16_t> material; ///< index into the material table
     std::vector<std::uint8_t> flags;
 
-    /// An optional linear force F = (target - v) rate / invMass, integrated implicitly in both
-    /// half kicks so that it stays stable when 1/rate is shorter than dt (a fluid plugin's drag).
+    /// An optional linear force F = K (target - v), integrated implicitly in both half kicks so
+    /// that it stays stable when the response time m/K is shorter than dt (a fluid's drag).
     /// Its columns are empty, and the kicks unchanged, until a plugin enables it; `impulse`
     /// accumulates the momentum it gave each particle, for the plugin to hand back to its field.
     struct ImplicitForce {
-        std::vector<double> rate;  ///< [1/s]
+        std::vector<double> coefficient; ///< K [kg/s]
         std::vector<Vec3> target;  ///< [m/s]
         std::vector<Vec3> impulse; ///< [N s], accumulated by the integrator
     } implicitForce;

@@ -5,12 +5,21 @@
 #include "pellet/engine/vec3.hpp"
 #include "pellet/fluid/grid.hpp"
 
+#include <cstdint>
 #include <vector>
 
 namespace pellet::fluid {
 
+/// Wall seconds of the coupling's phases since the start, and what they worked on.
+struct FluidTimings {
+    double deposit = 0, filter = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
+    std::uint64_t fluidSteps = 0, demSteps = 0;
+    std::size_t cells = 0, particles = 0;
+};
+
 class FluidView {
 public:
+    virtual FluidTimings timings() const = 0;
     virtual ~FluidView() = default;
     virtual const Grid& grid() const = 0;
     virtual const std::vector<double>& voidFraction() const = 0;
