@@ -6,3 +6,4 @@ target_link_libraries(pellet_analysis PUBLIC pellet::engine PRIVATE pellet::plug
 
 add_subdirectory(verification)
 add_subdirectory(bench)
+add_subdirectory(fluid)

@@ -1,6 +1,7 @@
 // Coupled runs through the scene loader: a single sphere settling at the Schiller-Naumann
 // terminal velocity (verification.md §2.1), a fluidized bed whose pressure drop carries its
 // buoyant weight (§2.2), and the momentum exchange cancelling to round-off.
+#include "fluid_cases.hpp"
 #include "scene.hpp"
 #include "session.hpp"
 
@@ -186,4 +187,27 @@ TEST(FluidCoupling, FrozenBedPressureDropFollowsErgun)
         std::cout << "U = " << U << " m/s, eps = " << e << ": dp = " << b.pressureDrop << " Pa, Ergun " << ergun << " Pa\n";
         EXPECT_NEAR(b.pressureDrop, ergun, 0.05 * ergun) << "U = " << U;
     }
+}
+
+TEST(FluidCoupling, MinimumFluidizationFromThePressureDropCurve)
+{
+    // verification.md §2.3: U_mf about 0.045-0.06 m/s for 5.88 mm (Wen-Yu 0.0505; Ergun with
+    // eps_mf 0.40-0.45). The reference bed packs looser (eps 0.49 from its height, Ergun then
+    // gives 0.069), so the test allows up to 0.065; docs/fluid-verification.md has the curve.
+    std::vector<double> U, ratio;
+    for (const double u : {0.02, 0.03, 0.04, 0.05, 0.06, 0.08, 0.1}) {
+        fluidcases::BedVariant v;
+        v.label = "umf";
+        v.inletVelocity = u;
+        const auto r = fluidcases::runBed(v);
+        ASSERT_TRUE(r.completed) << r.failure;
+        U.push_back(u);
+        ratio.push_back(r.pressureRatio);
+    }
+    EXPECT_NEAR(ratio.back(), 1.0, 0.02) << "fluidized: dp A = W'";
+    const auto umf = fluidcases::minimumFluidization(U, ratio);
+    ASSERT_TRUE(umf.has_value());
+    EXPECT_GE(*umf, 0.045);
+    EXPECT_LE(*umf, 0.065);
+    std::cout << "U_mf = " << *umf << " m/s\n";
 }
