@@ -20,3 +20,6 @@ if(PELLET_BUILD_TESTS)
   add_test(NAME BenchSmoke.PelletBench COMMAND pellet bench ${PROJECT_SOURCE_DIR}/scenarios/cases/bench/pipe_E5e6.toml --steps 200)
   set_tests_properties(BenchSmoke.PelletBench PROPERTIES PASS_REGULAR_EXPRESSION "bench scene=pipe_E5e6 N=300 .* hash=")
 endif()
+
+add_executable(pellet-bandwidth bandwidth.cpp)
+target_link_libraries(pellet-bandwidth PRIVATE pellet::engine pellet_warnings)
