@@ -34,9 +34,10 @@ double triad(std::size_t threads)
     double best = 0.0;
     for (int rep = 0; rep < 5; ++rep) {
         const auto t0 = std::chrono::steady_clock::now();
-        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16), [&](const tbb::blocked_range<std::size_t>& r) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) a[i] = b[i] + 3.0 * c[i];
-        });
+        tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, 1 << 16),
+                          [&](const tbb::blocked_range<std::size_t>& r) {
+                              for (std::size_t i = r.begin(); i != r.end(); ++i) a[i] = b[i] + 3.0 * c[i];
+                          });
         const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         best = std::max(best, 24.0 * double(n) / s);
     }
@@ -92,8 +93,9 @@ int main(int argc, char** argv)
         const double bound = bytes / bw, measured = s / (n * steps);
         std::cout << "bandwidth threads=" << threads << " triad_GB_per_s=" << bw / 1e9 << " N=" << w.particles.size()
                   << " list_pairs_per_particle=" << pairsPerParticle << " bytes_per_particle_step=" << bytes
-                  << " bound_ns_per_particle_step=" << 1e9 * bound << " measured_ns_per_particle_step=" << 1e9 * measured
-                  << " measured_over_bound=" << measured / bound << std::endl;
+                  << " bound_ns_per_particle_step=" << 1e9 * bound
+                  << " measured_ns_per_particle_step=" << 1e9 * measured << " measured_over_bound=" << measured / bound
+                  << std::endl;
     }
     return 0;
 }

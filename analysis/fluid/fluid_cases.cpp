@@ -44,8 +44,8 @@ std::string variantScene(const BedVariant& v)
 {
     std::string t = referenceScene();
     replace(t, "model = \"plug\"", "model = \"" + v.model + "\"\ndeposit = \"" + v.deposit + "\"");
-    replace(t, "drag = \"gidaspow\"", "drag = \"" + v.drag + "\"" +
-                                           (v.filterLength > 0.0 ? "\nfilter_length = " + number(v.filterLength) : ""));
+    replace(t, "drag = \"gidaspow\"",
+            "drag = \"" + v.drag + "\"" + (v.filterLength > 0.0 ? "\nfilter_length = " + number(v.filterLength) : ""));
     replace(t, "inlet_velocity = 0.132", "inlet_velocity = " + number(v.inletVelocity));
     replace(t, "cell_size = 2.94e-3", "cell_size = " + number(v.cellSize));
     replace(t, "coupling_interval = 50", "coupling_interval = " + std::to_string(v.couplingInterval));

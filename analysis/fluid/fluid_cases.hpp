@@ -18,16 +18,16 @@ struct BedVariant {
     std::string model = "plug";
     std::string deposit = "divided";
     std::string drag = "gidaspow";
-    double filterLength = 0.0; ///< [m], 0: the default (one diameter)
+    double filterLength = 0.0;                   ///< [m], 0: the default (one diameter)
     double settle = 0.6, ramp = 0.3, hold = 1.5; ///< [s]
     double averageOver = 1.0;                    ///< the last this many seconds [s]
 };
 
 struct BedResult {
     bool completed = false;
-    std::string failure;         ///< the run's diagnosis when it failed
-    double pressureRatio = 0.0;  ///< mean dp A / W' over the window
-    double height = 0.0;         ///< mean max(z + r) [m]
+    std::string failure;        ///< the run's diagnosis when it failed
+    double pressureRatio = 0.0; ///< mean dp A / W' over the window
+    double height = 0.0;        ///< mean max(z + r) [m]
     double minVoidFraction = 1.0;
     double maxClippedCells = 0.0;
     double maxOverlapRatio = 0.0;

@@ -15,8 +15,8 @@ std::string row(const BedVariant& v, const BedResult& r)
 {
     std::ostringstream s;
     s << std::setprecision(3) << "| " << v.label << " | " << (r.completed ? "yes" : "**no**: " + r.failure) << " | "
-      << r.pressureRatio << " | " << r.height * 100 << " | " << r.minVoidFraction << " | " << r.maxClippedCells
-      << " | " << r.maxOverlapRatio << " | " << r.aboveOutlet << " | " << r.wallSeconds << " |";
+      << r.pressureRatio << " | " << r.height * 100 << " | " << r.minVoidFraction << " | " << r.maxClippedCells << " | "
+      << r.maxOverlapRatio << " | " << r.aboveOutlet << " | " << r.wallSeconds << " |";
     return s.str();
 }
 
@@ -54,7 +54,8 @@ int main(int argc, char** argv)
 
     // 2. Stability at the extremes: one setting at a time around the reference.
     md << "## Stability at the extremes\n\n"
-       << "| variant | completed | dp A / W' | H [cm] | min eps | max clipped cells | max overlap / d | at the outlet | wall s |\n"
+       << "| variant | completed | dp A / W' | H [cm] | min eps | max clipped cells | max overlap / d | at the outlet "
+          "| wall s |\n"
        << "|---|---|---|---|---|---|---|---|---|\n";
     std::vector<BedVariant> variants;
     for (const double ratioCell : {0.3, 0.5, 1.0, 2.0, 3.0}) {
@@ -71,7 +72,8 @@ int main(int argc, char** argv)
     }
     for (const double rho : {1050.0, 1500.0}) {
         BedVariant v;
-        v.label = "particle density " + std::to_string(int(rho)) + " (ratio " + std::to_string(rho / 1000).substr(0, 4) + ")";
+        v.label =
+            "particle density " + std::to_string(int(rho)) + " (ratio " + std::to_string(rho / 1000).substr(0, 4) + ")";
         v.particleDensity = rho;
         variants.push_back(v);
     }
@@ -94,8 +96,9 @@ int main(int argc, char** argv)
     md << "\n## Bed expansion of each drag law (U = 0.132 m/s, 3 d filter)\n\n"
        << "Not the periodic homogeneous bed of verification.md §2.5 (pellet has no periodic boundaries\n"
        << "yet): the pipe bed, whose top and packed bottom make it inhomogeneous. eps from the mean\n"
-       << "max(z + r) over 2 s.\n\n| law | eps (pellet, pipe) | eps (homogeneous, §2.5) | H [cm] |\n|---|---|---|---|\n";
-    const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742}, {"wen_yu", 0.584},   {"di_felice", 0.609},
+       << "max(z + r) over 2 s.\n\n| law | eps (pellet, pipe) | eps (homogeneous, §2.5) | H [cm] "
+          "|\n|---|---|---|---|\n";
+    const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742}, {"wen_yu", 0.584},    {"di_felice", 0.609},
                                                    {"rong", 0.635},     {"koch_hill", 0.603}, {"beetstra", 0.624},
                                                    {"tang", 0.534},     {"tenneti", 0.553}};
     for (const auto& [law, eps] : laws) {

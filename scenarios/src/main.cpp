@@ -377,12 +377,15 @@ void printFluidBench(const pellet::fluid::FluidTimings& t)
     const double cells = double(std::max<std::size_t>(1, t.cells)), np = double(std::max<std::size_t>(1, t.particles));
     std::cout << std::setprecision(4) << "bench fluid cells=" << t.cells << " particles=" << t.particles
               << " fluid_steps=" << t.fluidSteps;
-    const std::pair<const char*, double> phases[] = {{"deposit", t.deposit},   {"filter", t.filter},
-                                                     {"exchange", t.exchange}, {"predictor", t.predictor},
+    const std::pair<const char*, double> phases[] = {{"deposit", t.deposit},
+                                                     {"filter", t.filter},
+                                                     {"exchange", t.exchange},
+                                                     {"predictor", t.predictor},
                                                      {"pressure", t.pressure}};
     for (const auto& [name, s] : phases)
-        std::cout << " " << name << "_ms=" << 1e3 * s / steps << " " << name << "_ns_per_cell=" << 1e9 * s / steps / cells
-                  << " " << name << "_ns_per_particle=" << 1e9 * s / steps / np;
+        std::cout << " " << name << "_ms=" << 1e3 * s / steps << " " << name
+                  << "_ns_per_cell=" << 1e9 * s / steps / cells << " " << name
+                  << "_ns_per_particle=" << 1e9 * s / steps / np;
     std::cout << " interpolation_ns_per_particle_step="
               << 1e9 * t.interpolation / double(std::max<std::uint64_t>(1, t.demSteps)) / np << std::endl;
 }

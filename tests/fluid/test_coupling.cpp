@@ -138,23 +138,31 @@ FrozenBed frozenBed(double U, const std::string& drag, double filter = 0.0235)
     text << kMaterials << R"(
 [[insert]]
 type = "random"
-count = )" << count << R"(
+count = )"
+         << count << R"(
 material = "glass"
 region = "box"
-min = [)" << -0.5 * width + r << ", " << -0.5 * width + r << ", " << r << R"(]
-max = [)" << 0.5 * width - r << ", " << 0.5 * width - r << ", " << height - r << R"(]
+min = [)" << -0.5 * width + r
+         << ", " << -0.5 * width + r << ", " << r << R"(]
+max = [)" << 0.5 * width - r
+         << ", " << 0.5 * width - r << ", " << height - r << R"(]
 distribution = "mono"
 diameter = 5.88e-3
 fixed = true
 [fluid]
 model = "plug"
-drag = ")" << drag << R"("
+drag = ")"
+         << drag << R"("
 region = "box"
-box_min = [)" << -0.5 * width << ", " << -0.5 * width << R"(, 0.0]
-box_max = [)" << 0.5 * width << ", " << 0.5 * width << R"(, 0.3]
+box_min = [)"
+         << -0.5 * width << ", " << -0.5 * width << R"(, 0.0]
+box_max = [)"
+         << 0.5 * width << ", " << 0.5 * width << R"(, 0.3]
 cell_size = 3e-3
-filter_length = )" << filter << R"(
-inlet_velocity = )" << U << R"(
+filter_length = )"
+         << filter << R"(
+inlet_velocity = )"
+         << U << R"(
 ramp_time = 0.0
 coupling_interval = 5
 [[stage]]
@@ -184,7 +192,8 @@ TEST(FluidCoupling, FrozenBedPressureDropFollowsErgun)
         const double ergun = (150.0 * 1e-3 * (1 - e) * (1 - e) * U / (e * e * e * d * d) +
                               1.75 * 1000.0 * (1 - e) * U * U / (e * e * e * d)) *
                              b.height;
-        std::cout << "U = " << U << " m/s, eps = " << e << ": dp = " << b.pressureDrop << " Pa, Ergun " << ergun << " Pa\n";
+        std::cout << "U = " << U << " m/s, eps = " << e << ": dp = " << b.pressureDrop << " Pa, Ergun " << ergun
+                  << " Pa\n";
         EXPECT_NEAR(b.pressureDrop, ergun, 0.05 * ergun) << "U = " << U;
     }
 }

@@ -18,7 +18,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <stdexcept>
 #include <string>
 
@@ -362,9 +361,8 @@ private:
             b[c] = -(rho / dt) * divergence(c, t, dt, epsOld);
             bnorm += b[c] * b[c];
         }
-        // The last step's increment is the first guess: successive increments are alike.
-        if (!mWarmPressure) N_VConst(0.0, mPhi);
-        check(SUNLinSolSetZeroGuess(mPcg, mWarmPressure ? SUNFALSE : SUNTRUE), "PCG initial guess");
+        // From zero: the last step's increment as the first guess saved no iterations.
+        N_VConst(0.0, mPhi);
         check(SUNLinSolSetup(mPcg, nullptr), "PCG setup");
         const int flag = SUNLinSolSolve(mPcg, nullptr, mPhi, mRhs, mSettings.pressureTolerance * std::sqrt(bnorm));
         if (flag != SUNLS_SUCCESS && flag != SUNLS_RES_REDUCED)
@@ -450,7 +448,6 @@ private:
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
     double mTime = 0.0, mLastStep = 0.0;
-    bool mWarmPressure = std::getenv("PELLET_WARM") != nullptr;
     std::vector<double> mEps, mP, mDiag, mOutlet, mViscousDiag;
     std::vector<Vec3> mU, mGradP, mDrag;
     std::vector<std::array<double, 3>> mFlux; ///< volume fluxes of eps u through the +x, +y, +z faces [m^3/s]
