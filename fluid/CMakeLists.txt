@@ -11,6 +11,7 @@ add_library(pellet_fluid STATIC
   src/grid.cpp
   src/models/plug.cpp
   src/models/volume_averaged.cpp
+  src/pressure.cpp
   src/void_fraction.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)
 target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)

@@ -51,7 +51,8 @@ foreach(lib bad_drag_version bad_drag_nosymbol)
 endforeach()
 pellet_test(test_fluid
   fluid/test_drag.cpp
-  fluid/test_void_fraction.cpp)
+  fluid/test_void_fraction.cpp
+  fluid/test_pressure.cpp)
 target_link_libraries(test_fluid PRIVATE pellet_fluid)
 target_include_directories(test_fluid PRIVATE ${PROJECT_SOURCE_DIR}/fluid/src)
 # Coupled runs of seconds of simulated time: label long (not in the sanitizer build).

@@ -23,3 +23,7 @@ endif()
 
 add_executable(pellet-bandwidth bandwidth.cpp)
 target_link_libraries(pellet-bandwidth PRIVATE pellet::engine pellet_warnings)
+
+add_executable(pellet-tradeoff tradeoff.cpp)
+target_compile_definitions(pellet-tradeoff PRIVATE PELLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pellet-tradeoff PRIVATE pellet_scenarios pellet_warnings)

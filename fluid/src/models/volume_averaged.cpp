@@ -8,11 +8,11 @@
 // with SUNDIALS PCG, corrects the face fluxes exactly and the cell velocities with the cell
 // gradient, and p += phi. Inlet: uniform superficial velocity; outlet: p = 0; walls: no slip.
 #include "../model.hpp"
+#include "../pressure.hpp"
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_pcg.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 
 #include <algorithm>
@@ -45,9 +45,7 @@ public:
     {
         if (mArk) ARKStepFree(&mArk);
         if (mGmres) SUNLinSolFree(mGmres);
-        if (mPcg) SUNLinSolFree(mPcg);
-        for (N_Vector v : {mY, mPhi, mRhs})
-            if (v) N_VDestroy(v);
+        if (mY) N_VDestroy(mY);
         SUNContext_Free(&mCtx);
     }
     std::string name() const override { return "volume_averaged"; }
@@ -67,8 +65,6 @@ public:
         for (std::size_t c = 0; c < n; ++c) mP[c] = fluid.density * fluid.gravity.z * (grid.center(c).z - top);
         setInitialFluxes(t);
         mY = N_VNew_Serial(sunindextype(3 * n), mCtx);
-        mPhi = N_VNew_Serial(sunindextype(n), mCtx);
-        mRhs = N_VNew_Serial(sunindextype(n), mCtx);
         packState();
         mArk = ARKStepCreate(explicitRhs, implicitRhs, t, mY, mCtx);
         if (!mArk) throw std::runtime_error("volume_averaged: ARKStepCreate failed");
@@ -83,11 +79,8 @@ public:
         check(ARKStepSetLinear(mArk, 0), "ARKStepSetLinear"); // the implicit (viscous) part is linear
         check(ARKStepSetPreconditioner(mArk, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
         check(ARKStepSetMaxNumSteps(mArk, 100000), "ARKStepSetMaxNumSteps");
-        mPcg = SUNLinSol_PCG(mPhi, SUN_PREC_LEFT, 1000, mCtx);
-        check(SUNLinSolSetATimes(mPcg, this, poissonTimes), "PCG ATimes");
-        check(SUNLinSolSetPreconditioner(mPcg, this, nullptr, poissonJacobi), "PCG preconditioner");
-        check(SUNLinSolInitialize(mPcg), "PCG initialize");
-        buildPoisson();
+        mPressure = std::make_unique<PressureEquation>(grid);
+        mPressure->assemble(mEps);
         updateFields(fields);
     }
 
@@ -102,7 +95,7 @@ public:
         mEps = *ex.voidFraction;
         for (std::size_t c = 0; c < n; ++c) mDrag[c] = (*ex.dragOnParticles)[c];
         mTime = t;
-        buildPoisson(); // eps changed
+        mPressure->assemble(mEps); // eps changed
 
         auto t0 = Clock::now();
         packState();
@@ -269,49 +262,6 @@ private:
     }
 
     // --- projection ------------------------------------------------------------------
-    /// Coefficients a_f h eps_f of the pressure equation (and the outlet's Dirichlet one).
-    void buildPoisson()
-    {
-        const Grid& g = *mGrid;
-        const std::size_t n = g.size();
-        const double h = g.cellSize();
-        mCoef.assign(n, {0, 0, 0, 0, 0, 0});
-        mOutlet.assign(n, 0.0);
-        mDiag.assign(n, 0.0);
-        for (std::size_t c = 0; c < n; ++c) {
-            for (int f = 0; f < 6; ++f) {
-                const auto nb = g.neighbors(c)[std::size_t(f)];
-                if (nb < 0) continue;
-                mCoef[c][std::size_t(f)] = g.faceFraction(c, f) * area() / h * 0.5 * (mEps[c] + mEps[std::size_t(nb)]);
-                mDiag[c] += mCoef[c][std::size_t(f)];
-            }
-            if (topLayer(c)) mDiag[c] += (mOutlet[c] = section(c) * area() / (0.5 * h) * mEps[c]);
-        }
-    }
-    static int poissonTimes(void* self, N_Vector v, N_Vector z)
-    {
-        auto& m = *static_cast<VolumeAveraged*>(self);
-        const double* x = N_VGetArrayPointer(v);
-        double* y = N_VGetArrayPointer(z);
-        for (std::size_t c = 0; c < m.mGrid->size(); ++c) {
-            double s = m.mDiag[c] * x[c];
-            for (int f = 0; f < 6; ++f)
-                if (const auto nb = m.mGrid->neighbors(c)[std::size_t(f)]; nb >= 0)
-                    s -= m.mCoef[c][std::size_t(f)] * x[nb];
-            y[c] = s;
-        }
-        return 0;
-    }
-    /// Jacobi preconditioner. (A line preconditioner along the axis, tried, cut the iterations
-    /// by 16 % only and cost more time: the conditioning comes from the cut cells.)
-    static int poissonJacobi(void* self, N_Vector r, N_Vector z, sunrealtype, int)
-    {
-        auto& m = *static_cast<VolumeAveraged*>(self);
-        const double* a = N_VGetArrayPointer(r);
-        double* b = N_VGetArrayPointer(z);
-        for (std::size_t c = 0; c < m.mGrid->size(); ++c) b[c] = a[c] / m.mDiag[c];
-        return 0;
-    }
     /// Cell gradient of a cell field: the mean of the two face differences per direction
     /// (one-sided at walls and the inlet, the outlet's p = 0 h/2 above the top cells).
     Vec3 cellGradient(const std::vector<double>& q, std::size_t c) const
@@ -355,33 +305,22 @@ private:
                     mFlux[c][std::size_t(d)] = 0.0;
                 }
             }
-        double* b = N_VGetArrayPointer(mRhs);
-        double bnorm = 0.0;
-        for (std::size_t c = 0; c < n; ++c) {
-            b[c] = -(rho / dt) * divergence(c, t, dt, epsOld);
-            bnorm += b[c] * b[c];
-        }
-        // From zero: the last step's increment as the first guess saved no iterations.
-        N_VConst(0.0, mPhi);
-        check(SUNLinSolSetup(mPcg, nullptr), "PCG setup");
-        const int flag = SUNLinSolSolve(mPcg, nullptr, mPhi, mRhs, mSettings.pressureTolerance * std::sqrt(bnorm));
-        if (flag != SUNLS_SUCCESS && flag != SUNLS_RES_REDUCED)
-            throw std::runtime_error("volume_averaged: the pressure solve failed (flag " + std::to_string(flag) + ")");
-        const double* phi = N_VGetArrayPointer(mPhi);
-        std::vector<double> phiv(phi, phi + n);
+        std::vector<double> b(n), phiv;
+        for (std::size_t c = 0; c < n; ++c) b[c] = (rho / dt) * divergence(c, t, dt, epsOld);
+        const int iterations = mPressure->solve(b, phiv, mSettings.pressureTolerance);
         for (std::size_t c = 0; c < n; ++c) {
             for (int d = 0; d < 3; ++d) {
                 const auto nb = g.neighbors(c)[std::size_t(2 * d + 1)];
                 if (nb >= 0)
                     mFlux[c][std::size_t(d)] -=
-                        (dt / rho) * mCoef[c][std::size_t(2 * d + 1)] * (phiv[std::size_t(nb)] - phiv[c]);
+                        (dt / rho) * mPressure->coefficient(c, 2 * d + 1) * (phiv[std::size_t(nb)] - phiv[c]);
                 else if (d == 2 && topLayer(c))
-                    mFlux[c][2] -= (dt / rho) * mOutlet[c] * (0.0 - phiv[c]);
+                    mFlux[c][2] -= (dt / rho) * mPressure->outletCoefficient(c) * (0.0 - phiv[c]);
             }
         }
         for (std::size_t c = 0; c < n; ++c) mU[c] -= (dt / rho) * cellGradient(phiv, c);
         for (std::size_t c = 0; c < n; ++c) mP[c] += phiv[c];
-        return int(SUNLinSolNumIters(mPcg));
+        return iterations;
     }
 
     /// Net outflow of eps u from cell c plus V_c d eps/dt [m^3/s].
@@ -443,15 +382,15 @@ private:
     VolumeAveragedSettings mSettings;
     SUNContext mCtx = nullptr;
     void* mArk = nullptr;
-    SUNLinearSolver mGmres = nullptr, mPcg = nullptr;
-    N_Vector mY = nullptr, mPhi = nullptr, mRhs = nullptr;
+    SUNLinearSolver mGmres = nullptr;
+    N_Vector mY = nullptr;
+    std::unique_ptr<PressureEquation> mPressure;
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
     double mTime = 0.0, mLastStep = 0.0;
-    std::vector<double> mEps, mP, mDiag, mOutlet, mViscousDiag;
+    std::vector<double> mEps, mP, mViscousDiag;
     std::vector<Vec3> mU, mGradP, mDrag;
     std::vector<std::array<double, 3>> mFlux; ///< volume fluxes of eps u through the +x, +y, +z faces [m^3/s]
-    std::vector<std::array<double, 6>> mCoef; ///< a_f h eps_f per face
 };
 
 } // namespace

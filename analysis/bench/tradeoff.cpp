@@ -1,0 +1,239 @@
+// pellet-tradeoff: what each speed setting of the DEM costs in accuracy, written to
+// docs/speed-accuracy.md. One setting at a time around pellet's defaults:
+//   time step 0.05 to 0.5 of the Rayleigh time, Young's modulus 5e8 down to 5e6 Pa,
+//   neighbour skin 0.05 to 0.5 diameters, reordering interval;
+// on the pipe (../shared/bench/pipe, 300 spheres settling for 1 s) and the box (50k spheres,
+// 500 steps, skin and reordering only), against wall time, maximum and mean overlap, the
+// settled bed height and packing fraction, the restitution of a test impact and the energy
+// error of an elastic frictionless gas. Usage: pellet-tradeoff OUTPUT.md
+#include "pellet/engine/run.hpp"
+#include "scene.hpp"
+#include "session.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <numbers>
+#include <sstream>
+
+using namespace pellet;
+
+namespace {
+
+const std::string kSource = PELLET_SOURCE_DIR;
+
+std::string readText(const std::string& path)
+{
+    std::ifstream in(path);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+void replaceAll(std::string& t, const std::string& from, const std::string& to)
+{
+    for (auto at = t.find(from); at != std::string::npos; at = t.find(from, at + to.size()))
+        t.replace(at, from.size(), to);
+}
+
+std::string num(double v)
+{
+    std::ostringstream s;
+    s << std::setprecision(10) << v;
+    return s.str();
+}
+
+struct Setting {
+    std::string label;
+    double rayleighFraction = 0.2;
+    double youngsModulus = 5e6;
+    double skinDiameters = 1.0 / 5.88; ///< the pipe scene's 1 mm
+    int reorderInterval = 20;
+};
+
+/// The Rayleigh time of a sphere of radius r (Hertz, density rho, E, nu) [s].
+double rayleighTime(double r, double rho, double E, double nu)
+{
+    const double G = E / (2.0 * (1.0 + nu));
+    return std::numbers::pi * r * std::sqrt(rho / G) / (0.1631 * nu + 0.8766);
+}
+
+struct PipeResult {
+    double wall = 0, steps = 0, maxOverlap = 0, meanOverlap = 0, height = 0, packing = 0;
+    bool ok = true;
+};
+
+PipeResult runPipe(const Setting& s)
+{
+    const std::string path = kSource + "/scenarios/cases/bench/pipe_E5e6.toml";
+    std::string t = readText(path);
+    replaceAll(t, "youngs_modulus = 5e6", "youngs_modulus = " + num(s.youngsModulus));
+    const double dt = s.rayleighFraction * rayleighTime(2.93e-3, 2330, s.youngsModulus, 0.3);
+    replaceAll(t, "dt = 6.923674e-05", "dt = " + num(dt) + "\naccept_large_dt = true");
+    replaceAll(t, "skin = 0.001",
+               "skin = " + num(s.skinDiameters * 5.88e-3) +
+                   "\nreorder_interval = " + std::to_string(s.reorderInterval));
+    replaceAll(t, "duration = 1.00005547256   # 14444 steps", "duration = 1.0");
+    Scene sc = loadSceneText(t, path, builtinRegistry());
+    prepareScene(sc, false);
+    World& w = *sc.world;
+    w.initialize();
+    PipeResult r;
+    const auto steps = std::uint64_t(std::ceil(1.0 / dt));
+    const auto t0 = std::chrono::steady_clock::now();
+    for (std::uint64_t k = 0; k < steps; ++k) {
+        if (!w.advance()) {
+            r.ok = false;
+            break;
+        }
+        if (k % 20 == 0) r.maxOverlap = std::max(r.maxOverlap, w.maxOverlapRatio());
+    }
+    r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    r.steps = double(steps);
+    const auto& P = w.pairs();
+    double sum = 0.0, volume = 0.0, top = 0.0;
+    std::size_t n = 0;
+    for (std::size_t p = 0; p < P.overlap.size(); ++p)
+        if (P.overlap[p] > 0.0) sum += P.overlap[p] / 5.88e-3, ++n;
+    r.meanOverlap = n ? sum / double(n) : 0.0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i) {
+        const double rr = w.particles.radius[i];
+        volume += 4.0 / 3.0 * std::numbers::pi * rr * rr * rr;
+        top = std::max(top, w.particles.position[i].z + rr);
+    }
+    r.height = top;
+    r.packing = volume / (std::numbers::pi * 0.0127 * 0.0127 * top);
+    return r;
+}
+
+/// A 5.88 mm sphere hitting the plane at 0.5 m/s with e = 0.1: the measured restitution.
+double impactRestitution(const Setting& s)
+{
+    const double dt = s.rayleighFraction * rayleighTime(2.94e-3, 2330, s.youngsModulus, 0.3);
+    std::ostringstream t;
+    t << "[time]\ndt = " << num(dt) << "\naccept_large_dt = true\n"
+      << "[[material]]\nname = \"p\"\nyoungs_modulus = " << num(s.youngsModulus)
+      << "\npoisson_ratio = 0.3\ndensity = 2330\n"
+      << "[[interaction]]\nmaterials = [\"p\", \"p\"]\nrestitution = 0.1\nfriction = 0.0\n"
+      << "[[wall]]\ntype = \"plane\"\nnormal = [0, 0, 1]\nmaterial = \"p\"\n"
+      << "[[insert]]\ntype = \"particle\"\nmaterial = \"p\"\nposition = [0, 0, 0.00295]\nradius = 2.94e-3\n"
+      << "velocity = [0, 0, -0.5]\n[[stage]]\nduration = 0.02\n";
+    Scene sc = loadSceneText(t.str(), "impact.toml", builtinRegistry());
+    prepareScene(sc, false);
+    runStages(*sc.world, sc.stages, false, {});
+    return sc.world->particles.velocity[0].z / 0.5;
+}
+
+/// 216 frictionless elastic spheres in a closed box, 0.2 s: |KE_end / KE_0 - 1|.
+double energyError(const Setting& s)
+{
+    const double dt = s.rayleighFraction * rayleighTime(1e-3, 2500, s.youngsModulus, 0.3);
+    std::ostringstream t;
+    t << "[scene]\nseed = 3\n[time]\ndt = " << num(dt) << "\naccept_large_dt = true\n"
+      << "[neighbors]\nskin = " << num(s.skinDiameters * 2e-3) << "\nreorder_interval = " << s.reorderInterval << "\n"
+      << "[contact]\ndamping = \"viscoelastic\"\n"
+      << "[[material]]\nname = \"g\"\nyoungs_modulus = " << num(s.youngsModulus)
+      << "\npoisson_ratio = 0.3\ndensity = 2500\n"
+      << "[[interaction]]\nmaterials = [\"g\", \"g\"]\nrestitution = 1.0\nfriction = 0.0\n";
+    const char* walls[6][2] = {{"[0, 0, 0]", "[1, 0, 0]"}, {"[0.02, 0, 0]", "[-1, 0, 0]"},
+                               {"[0, 0, 0]", "[0, 1, 0]"}, {"[0, 0.02, 0]", "[0, -1, 0]"},
+                               {"[0, 0, 0]", "[0, 0, 1]"}, {"[0, 0, 0.02]", "[0, 0, -1]"}};
+    for (const auto& wdef : walls)
+        t << "[[wall]]\ntype = \"plane\"\npoint = " << wdef[0] << "\nnormal = " << wdef[1] << "\nmaterial = \"g\"\n";
+    t << "[[insert]]\ntype = \"random\"\ncount = 216\nmaterial = \"g\"\nregion = \"box\"\nmin = [0.0015, 0.0015, "
+         "0.0015]\n"
+      << "max = [0.0185, 0.0185, 0.0185]\ndistribution = \"mono\"\ndiameter = 2e-3\nvelocity_spread = 0.5\n"
+      << "[[stage]]\nduration = 0.2\n";
+    Scene sc = loadSceneText(t.str(), "gas.toml", builtinRegistry());
+    prepareScene(sc, false);
+    World& w = *sc.world;
+    w.initialize();
+    const double e0 = w.kineticEnergy();
+    runStages(w, sc.stages, true, {});
+    return std::abs(w.kineticEnergy() / e0 - 1.0);
+}
+
+struct BoxResult {
+    double nsPerParticleStep = 0, maxOverlap = 0;
+};
+
+BoxResult runBox(const Setting& s)
+{
+    const std::string path = kSource + "/scenarios/cases/box_bed.toml";
+    std::string t = readText(path);
+    replaceAll(t, "skin = 1e-4",
+               "skin = " + num(s.skinDiameters * 1e-3) + "\nreorder_interval = " + std::to_string(s.reorderInterval));
+    const auto out = t.find("[output]"), next = t.find("[[stage]]", out);
+    if (out != std::string::npos) t.erase(out, next - out);
+    Scene sc = loadSceneText(t, path, builtinRegistry());
+    prepareScene(sc, false);
+    World& w = *sc.world;
+    w.initialize();
+    const int steps = 500;
+    const auto t0 = std::chrono::steady_clock::now();
+    BoxResult r;
+    for (int k = 0; k < steps; ++k) {
+        w.advance();
+        if (k % 50 == 0) r.maxOverlap = std::max(r.maxOverlap, w.maxOverlapRatio());
+    }
+    r.nsPerParticleStep = 1e9 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+                          (double(steps) * double(w.particles.size()));
+    return r;
+}
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+    if (argc != 2) {
+        std::cerr << "usage: pellet-tradeoff OUTPUT.md\n";
+        return 2;
+    }
+    std::vector<Setting> pipe;
+    for (double f : {0.05, 0.1, 0.2, 0.35, 0.5}) pipe.push_back({"dt = " + num(f) + " t_R", f, 5e6, 1.0 / 5.88, 20});
+    for (double E : {5e8, 5e7, 1.5e7}) pipe.push_back({"E = " + num(E) + " Pa", 0.2, E, 1.0 / 5.88, 20});
+    for (double sk : {0.05, 0.1, 0.5}) pipe.push_back({"skin = " + num(sk) + " d", 0.2, 5e6, sk, 20});
+    for (int ri : {0, 5, 100})
+        pipe.push_back({"reorder every " + std::to_string(ri) + " builds", 0.2, 5e6, 1.0 / 5.88, ri});
+
+    std::ostringstream md;
+    md << std::setprecision(3) << "# Speed against accuracy: the DEM settings\n\n"
+       << "Generated by `build/release/analysis/bench/pellet-tradeoff docs/speed-accuracy.md` (one\n"
+       << "thread; do not edit by hand). One setting at a time around the defaults (dt = 0.2 t_R,\n"
+       << "the scene's E = 5e6 Pa, skin 1 mm = 0.17 d, reordering every 20 list builds).\n\n"
+       << "## Pipe (../shared/bench/pipe: 300 tridisperse spheres settling for 1 s), test impact, elastic gas\n\n"
+       << "| setting | steps | wall s | max overlap / d | mean overlap / d | bed top [mm] | packing | e (0.1 set) | "
+          "energy error |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
+    const Setting reference = {"default", 0.2, 5e6, 1.0 / 5.88, 20};
+    std::vector<Setting> all = {reference};
+    all.insert(all.end(), pipe.begin(), pipe.end());
+    for (const Setting& s : all) {
+        const PipeResult p = runPipe(s);
+        const double e = impactRestitution(s);
+        const double err = energyError(s);
+        md << "| " << s.label << " | " << p.steps << " | " << p.wall << " | " << p.maxOverlap << " | " << p.meanOverlap
+           << " | " << (p.ok ? p.height * 1e3 : 0.0) << (p.ok ? "" : " (failed)") << " | " << p.packing << " | " << e
+           << " | " << err << " |\n";
+        std::cerr << s.label << ": " << p.wall << " s\n";
+    }
+    md << "\n(e: a 5.88 mm sphere on the plane at 0.5 m/s, restitution 0.1 set; energy error: |KE(0.2 s)/KE(0) - 1|\n"
+       << "of 216 frictionless elastic 2 mm spheres in a closed 20 mm box, with the same settings.)\n\n"
+       << "## Box 50k (../shared/bench/box, 500 steps): the skin and the reordering\n\n"
+       << "| setting | ns / particle-step | max overlap / d |\n|---|---|---|\n";
+    for (const Setting& s :
+         {Setting{"skin 0.05 d", 0.2, 5e6, 0.05, 20}, Setting{"skin 0.1 d (scene)", 0.2, 5e6, 0.1, 20},
+          Setting{"skin 0.2 d", 0.2, 5e6, 0.2, 20}, Setting{"skin 0.5 d", 0.2, 5e6, 0.5, 20},
+          Setting{"reorder never", 0.2, 5e6, 0.1, 0}, Setting{"reorder every 5", 0.2, 5e6, 0.1, 5},
+          Setting{"reorder every 100", 0.2, 5e6, 0.1, 100}}) {
+        const BoxResult b = runBox(s);
+        md << "| " << s.label << " | " << b.nsPerParticleStep << " | " << b.maxOverlap << " |\n";
+        std::cerr << s.label << ": " << b.nsPerParticleStep << " ns\n";
+    }
+    std::ofstream out(argv[1]);
+    out << md.str();
+    return out ? 0 : 1;
+}

@@ -1,0 +1,118 @@
+#include "pressure.hpp"
+
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_pcg.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace pellet::fluid {
+
+struct PressureEquation::Sundials {
+    SUNContext ctx = nullptr;
+    SUNLinearSolver pcg = nullptr;
+    N_Vector phi = nullptr, rhs = nullptr;
+};
+
+namespace {
+void check(int flag, const char* what)
+{
+    if (flag < 0)
+        throw std::runtime_error(std::string("pressure equation: SUNDIALS ") + what + " failed (" +
+                                 std::to_string(flag) + ")");
+}
+} // namespace
+
+PressureEquation::PressureEquation(const Grid& grid) : mGrid(grid), mSun(new Sundials)
+{
+    check(SUNContext_Create(nullptr, &mSun->ctx), "context");
+    mSun->phi = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
+    mSun->rhs = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
+    mSun->pcg = SUNLinSol_PCG(mSun->phi, SUN_PREC_LEFT, 2000, mSun->ctx);
+    check(SUNLinSolSetATimes(mSun->pcg, this, [](void* s, N_Vector v, N_Vector z) { return times(s, v, z); }),
+          "PCG ATimes");
+    check(SUNLinSolSetPreconditioner(
+              mSun->pcg, this, nullptr,
+              [](void* s, N_Vector r, N_Vector z, sunrealtype tol, int lr) { return jacobi(s, r, z, tol, lr); }),
+          "PCG preconditioner");
+    check(SUNLinSolInitialize(mSun->pcg), "PCG initialize");
+}
+
+PressureEquation::~PressureEquation()
+{
+    SUNLinSolFree(mSun->pcg);
+    N_VDestroy(mSun->phi);
+    N_VDestroy(mSun->rhs);
+    SUNContext_Free(&mSun->ctx);
+    delete mSun;
+}
+
+void PressureEquation::assemble(const std::vector<double>& eps)
+{
+    const Grid& g = mGrid;
+    const std::size_t n = g.size();
+    const double h = g.cellSize(), area = h * h;
+    mCoef.assign(n, {0, 0, 0, 0, 0, 0});
+    mOutlet.assign(n, 0.0);
+    mDiag.assign(n, 0.0);
+    for (std::size_t c = 0; c < n; ++c) {
+        for (int f = 0; f < 6; ++f) {
+            const auto nb = g.neighbors(c)[std::size_t(f)];
+            if (nb < 0) continue;
+            mCoef[c][std::size_t(f)] = g.faceFraction(c, f) * area / h * 0.5 * (eps[c] + eps[std::size_t(nb)]);
+            mDiag[c] += mCoef[c][std::size_t(f)];
+        }
+        if (g.layer(c) == g.layers() - 1) {
+            const double section = g.openFraction()[c] * h / g.layerHeight(g.layer(c));
+            mDiag[c] += (mOutlet[c] = section * area / (0.5 * h) * eps[c]);
+        }
+    }
+}
+
+int PressureEquation::times(void* self, void* vv, void* zz)
+{
+    auto& m = *static_cast<PressureEquation*>(self);
+    const double* x = N_VGetArrayPointer(static_cast<N_Vector>(vv));
+    double* y = N_VGetArrayPointer(static_cast<N_Vector>(zz));
+    for (std::size_t c = 0; c < m.mGrid.size(); ++c) {
+        double s = m.mDiag[c] * x[c];
+        for (int f = 0; f < 6; ++f)
+            if (const auto nb = m.mGrid.neighbors(c)[std::size_t(f)]; nb >= 0) s -= m.mCoef[c][std::size_t(f)] * x[nb];
+        y[c] = s;
+    }
+    return 0;
+}
+
+/// Jacobi. (A line preconditioner along the axis, tried, cut the iterations by 16 % only and
+/// cost more time: the conditioning comes from the cut cells and the long axis together.)
+int PressureEquation::jacobi(void* self, void* rr, void* zz, double, int)
+{
+    auto& m = *static_cast<PressureEquation*>(self);
+    const double* a = N_VGetArrayPointer(static_cast<N_Vector>(rr));
+    double* b = N_VGetArrayPointer(static_cast<N_Vector>(zz));
+    for (std::size_t c = 0; c < m.mGrid.size(); ++c) b[c] = a[c] / m.mDiag[c];
+    return 0;
+}
+
+int PressureEquation::solve(const std::vector<double>& b, std::vector<double>& phi, double relativeTolerance)
+{
+    // The SPD form: A phi = -b with A = diag - off-diagonals.
+    double* r = N_VGetArrayPointer(mSun->rhs);
+    double norm = 0.0;
+    for (std::size_t c = 0; c < b.size(); ++c) {
+        r[c] = -b[c];
+        norm += b[c] * b[c];
+    }
+    N_VConst(0.0, mSun->phi);
+    check(SUNLinSolSetup(mSun->pcg, nullptr), "PCG setup");
+    const int flag = SUNLinSolSolve(mSun->pcg, nullptr, mSun->phi, mSun->rhs, relativeTolerance * std::sqrt(norm));
+    if (flag != SUNLS_SUCCESS && flag != SUNLS_RES_REDUCED)
+        throw std::runtime_error("pressure equation: PCG failed (flag " + std::to_string(flag) + ")");
+    const double* x = N_VGetArrayPointer(mSun->phi);
+    phi.assign(x, x + b.size());
+    return int(SUNLinSolNumIters(mSun->pcg));
+}
+
+} // namespace pellet::fluid

@@ -1,0 +1,41 @@
+#pragma once
+// The variable-coefficient pressure equation of the projection (docs/fluid.md,
+// "volume_averaged"): for each cell c,
+//     sum_f C_f (phi_n - phi_c) - C_out phi_c = b_c,   C_f = a_f h eps_f,  C_out = a h eps_c/(h/2),
+// zero flux through walls and the inlet, phi = 0 half a cell above the top cells (the outlet).
+// SPD after a sign change; solved by SUNDIALS PCG with a Jacobi preconditioner.
+#include "pellet/fluid/grid.hpp"
+
+#include <array>
+#include <vector>
+
+namespace pellet::fluid {
+
+class PressureEquation {
+public:
+    explicit PressureEquation(const Grid& grid);
+    ~PressureEquation();
+    PressureEquation(const PressureEquation&) = delete;
+    PressureEquation& operator=(const PressureEquation&) = delete;
+
+    /// The coefficients for a void-fraction field (per cell).
+    void assemble(const std::vector<double>& eps);
+    /// Solves for phi from zero to ||residual|| <= relativeTolerance ||b||; returns the
+    /// iterations. Throws std::runtime_error when PCG fails.
+    int solve(const std::vector<double>& b, std::vector<double>& phi, double relativeTolerance);
+
+    double coefficient(std::size_t c, int face) const { return mCoef[c][std::size_t(face)]; }
+    double outletCoefficient(std::size_t c) const { return mOutlet[c]; }
+
+private:
+    static int times(void* self, void* v, void* z);
+    static int jacobi(void* self, void* r, void* z, double tol, int lr);
+
+    const Grid& mGrid;
+    struct Sundials;
+    Sundials* mSun = nullptr;
+    std::vector<std::array<double, 6>> mCoef;
+    std::vector<double> mOutlet, mDiag;
+};
+
+} // namespace pellet::fluid
