@@ -2,13 +2,15 @@
 # Boost by hand, TBB found before, module mode through Debian's FindOpenVDB).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 find_package(OpenVDB 10 REQUIRED)
-find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS arkode nvecserial sunlinsolpcg sunlinsolspgmr)
+find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS arkode nvecserial sunlinsolpcg sunlinsolspgmr sunlinsolband
+             sunmatrixband)
 
 add_library(pellet_fluid STATIC
   src/coupling.cpp
   src/drag_registry.cpp
   src/geometry.cpp
   src/grid.cpp
+  src/models/axial.cpp
   src/models/plug.cpp
   src/models/volume_averaged.cpp
   src/pressure.cpp
@@ -16,7 +18,7 @@ add_library(pellet_fluid STATIC
 add_library(pellet::fluid ALIAS pellet_fluid)
 target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsolpcg
-                                                     SUNDIALS::sunlinsolspgmr ${CMAKE_DL_LIBS} pellet_warnings)
+                                                     SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolband SUNDIALS::sunmatrixband ${CMAKE_DL_LIBS} pellet_warnings)
 
 # The drag-law ABI, exported for user libraries built out of tree (plugins/example_drag).
 add_library(pellet_drag_abi INTERFACE)

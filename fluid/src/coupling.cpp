@@ -329,6 +329,20 @@ std::vector<ParamSpec> volumeAveragedParams()
             boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true)};
 }
 
+std::vector<ParamSpec> axialParams()
+{
+    return {realParam("sound_speed", "m/s", "artificial sound speed c; the continuity error scales as (U/c)^2", 10.0,
+                      0.0, 1e4, true),
+            optional(realParam("grad_div", "m^2/s",
+                               "grad-div damping of the acoustic modes; default 2 c L / pi (critical for the slowest)",
+                               std::nullopt, 0.0, 1e6)),
+            realParam("relative_tolerance", "-", "ARKStep relative tolerance", 1e-4, 0.0, 0.1, true),
+            realParam("absolute_tolerance", "-", "ARKStep absolute tolerance (Pa and m/s)", 1e-6, 0.0, 1.0, true),
+            boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation", true),
+            stringParam("wall_friction", "pipe: laminar 8 mu u/D_h below Re_D 2300, Blasius above; none", "pipe",
+                        {"pipe", "none"})};
+}
+
 std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, std::unique_ptr<FluidModel> model)
 {
     CouplingSettings s;
@@ -418,6 +432,21 @@ void registerFluidPlugins(Registry& r)
                    s.pressureTolerance = p.real("pressure_tolerance");
                    s.voidFractionRate = p.flag("void_fraction_rate");
                    return makeCoupling(p, ctx, makeVolumeAveragedModel(s));
+               }});
+    auto axial = couplingParams();
+    for (auto& extra : axialParams()) axial.push_back(extra);
+    table.add({"axial",
+               "area-averaged 1D continuity and momentum (artificial compressibility), ARKStep IMEX; wall friction",
+               axial, [](const Params& p, const BuildContext& ctx) {
+                   AxialSettings s;
+                   s.soundSpeed = p.real("sound_speed");
+                   if (p.given("grad_div")) s.gradDiv = p.real("grad_div");
+                   s.relativeTolerance = p.real("relative_tolerance");
+                   s.absoluteTolerance = p.real("absolute_tolerance");
+                   s.voidFractionRate = p.flag("void_fraction_rate");
+                   s.wallFriction = p.string("wall_friction") == "none" ? AxialSettings::WallFriction::None
+                                                                        : AxialSettings::WallFriction::Pipe;
+                   return makeCoupling(p, ctx, makeAxialModel(s));
                }});
     table.add({"plug",
                "prescribed plug flow: U(t)/eps along the axis, pressure gradient from each layer's momentum balance",

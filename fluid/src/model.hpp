@@ -63,6 +63,18 @@ public:
 /// layer's momentum balance; no field solve.
 std::unique_ptr<FluidModel> makePlugModel();
 
+/// The axial model: area-averaged 1D continuity and momentum with artificial compressibility,
+/// advanced by ARKStep (acoustic coupling implicit).
+struct AxialSettings {
+    double soundSpeed = 10.0; ///< artificial sound speed c [m/s]
+    double gradDiv = -1.0;    ///< grad-div coefficient gamma [m^2/s]; < 0: 2 c L / pi
+    double relativeTolerance = 1e-4;
+    double absoluteTolerance = 1e-6;
+    bool voidFractionRate = true;
+    enum class WallFriction { Pipe, None } wallFriction = WallFriction::Pipe;
+};
+std::unique_ptr<FluidModel> makeAxialModel(const AxialSettings& settings);
+
 /// The 3D volume-averaged incompressible equations (model A), fractional step: momentum
 /// predictor by SUNDIALS ARKStep (IMEX: viscous terms implicit, GMRES matrix-free; advection,
 /// pressure gradient, gravity and the exchanged drag explicit), then a variable-coefficient

@@ -220,3 +220,24 @@ TEST(FluidCoupling, MinimumFluidizationFromThePressureDropCurve)
     EXPECT_LE(*umf, 0.065);
     std::cout << "U_mf = " << *umf << " m/s\n";
 }
+
+TEST(FluidCoupling, AxialModelBedCarriesTheBuoyantWeight)
+{
+    // The axial model on the reference bed: dp A = W' plus the fluid's wall friction (small).
+    std::string text = shortFluidizedBed();
+    text.replace(text.find("model = \"plug\""), std::string("model = \"plug\"").size(), "model = \"axial\"");
+    Scene s = load(text);
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    double sumDp = 0.0;
+    int samples = 0;
+    while (w.time < 4.0) {
+        ASSERT_TRUE(w.advance()) << *w.failure();
+        sumDp += w.probes.at("fluid/pressure_drop");
+        ++samples;
+    }
+    double weight = 0.0;
+    for (double r : w.particles.radius) weight += (2330.0 - 1000.0) * 9.81 * 4.0 / 3.0 * pi * r * r * r;
+    EXPECT_NEAR(sumDp / samples * pi * 0.0127 * 0.0127 / weight, 1.0, 0.02);
+    EXPECT_LT(w.probes.at("fluid/continuity_residual"), 0.01);
+}

@@ -86,3 +86,21 @@ TEST(VolumeAveraged, LaminarPipeFlowIsPoiseuille)
               << worst / (2 * U) << " of the centre-line velocity\n";
     EXPECT_LT(w.probes.at("fluid/continuity_residual"), 1e-6);
 }
+
+TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
+{
+    // The axial model's steady state in the empty pipe (Re_D = 254, laminar wall law): the
+    // pressure drop 8 mu U L / R^2 and continuity, which the artificial compressibility only
+    // approaches: its residual is reported and must have vanished.
+    std::string text = kEmptyPipe;
+    text.replace(text.find("model = \"volume_averaged\""), std::string("model = \"volume_averaged\"").size(),
+                 "model = \"axial\"");
+    text.replace(text.find("viscosity = 0.2"), std::string("viscosity = 0.2").size(), "viscosity = 1e-3 #");
+    Scene s = loadSceneText(text, "pipe.toml", builtinRegistry());
+    prepareScene(s, false);
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    const double R = 0.0127, U = 0.01, hagenPoiseuille = 8.0 * 1e-3 * U * 0.2 / (R * R);
+    EXPECT_NEAR(w.probes.at("fluid/pressure_drop"), hagenPoiseuille, 0.005 * hagenPoiseuille);
+    EXPECT_LT(w.probes.at("fluid/continuity_residual"), 1e-8);
+}
