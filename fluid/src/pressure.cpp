@@ -4,6 +4,7 @@
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_pcg.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -69,6 +70,23 @@ void PressureEquation::assemble(const std::vector<double>& eps)
             mDiag[c] += (mOutlet[c] = section * area / (0.5 * h) * eps[c]);
         }
     }
+    // A_c: a layer's diagonal is what its cells couple to other layers and to the outlet (the
+    // couplings within the layer cancel); the off-diagonal is minus the summed axial couplings.
+    const int L = g.layers();
+    std::vector<double> diag(std::size_t(L), 0.0), lower(std::size_t(L), 0.0);
+    for (std::size_t c = 0; c < n; ++c) {
+        const auto l = std::size_t(g.layer(c));
+        diag[l] += mCoef[c][4] + mCoef[c][5] + mOutlet[c];
+        lower[l] += mCoef[c][4]; // to the layer below
+    }
+    mCoarsePivot.assign(std::size_t(L), 0.0);
+    mCoarseLower = lower;
+    for (int l = 0; l < L; ++l) {
+        const auto k = std::size_t(l);
+        mCoarsePivot[k] = diag[k] - (l > 0 ? lower[k] * lower[k] / mCoarsePivot[k - 1] : 0.0);
+    }
+    mCoarseR.assign(std::size_t(L), 0.0);
+    mCoarseX.assign(std::size_t(L), 0.0);
 }
 
 int PressureEquation::times(void* self, void* vv, void* zz)
@@ -85,14 +103,30 @@ int PressureEquation::times(void* self, void* vv, void* zz)
     return 0;
 }
 
-/// Jacobi. (A line preconditioner along the axis, tried, cut the iterations by 16 % only and
-/// cost more time: the conditioning comes from the cut cells and the long axis together.)
+/// Two-level additive preconditioner z = D^-1 r + R^T A_c^-1 R r (both parts SPD). Jacobi alone
+/// took 352 PCG iterations on the reference bed's 12 320 cells; a line preconditioner along the
+/// axis, tried, saved only 16 %: the slow modes are the layer-uniform ones, which the coarse part
+/// solves exactly.
 int PressureEquation::jacobi(void* self, void* rr, void* zz, double, int)
 {
     auto& m = *static_cast<PressureEquation*>(self);
+    const Grid& g = m.mGrid;
     const double* a = N_VGetArrayPointer(static_cast<N_Vector>(rr));
     double* b = N_VGetArrayPointer(static_cast<N_Vector>(zz));
-    for (std::size_t c = 0; c < m.mGrid.size(); ++c) b[c] = a[c] / m.mDiag[c];
+    const int L = g.layers();
+    std::fill(m.mCoarseR.begin(), m.mCoarseR.end(), 0.0);
+    for (std::size_t c = 0; c < g.size(); ++c) m.mCoarseR[std::size_t(g.layer(c))] += a[c];
+    // L D L^T of the tridiagonal A_c (off-diagonals -lower): forward, then backward.
+    auto& x = m.mCoarseX;
+    for (int l = 0; l < L; ++l) {
+        const auto k = std::size_t(l);
+        x[k] = m.mCoarseR[k] + (l > 0 ? m.mCoarseLower[k] * x[k - 1] / m.mCoarsePivot[k - 1] : 0.0);
+    }
+    for (int l = L - 1; l >= 0; --l) {
+        const auto k = std::size_t(l);
+        x[k] = (x[k] + (l + 1 < L ? m.mCoarseLower[k + 1] * x[k + 1] : 0.0)) / m.mCoarsePivot[k];
+    }
+    for (std::size_t c = 0; c < g.size(); ++c) b[c] = a[c] / m.mDiag[c] + x[std::size_t(g.layer(c))];
     return 0;
 }
 

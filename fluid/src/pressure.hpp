@@ -3,7 +3,9 @@
 // "volume_averaged"): for each cell c,
 //     sum_f C_f (phi_n - phi_c) - C_out phi_c = b_c,   C_f = a_f h eps_f,  C_out = a h eps_c/(h/2),
 // zero flux through walls and the inlet, phi = 0 half a cell above the top cells (the outlet).
-// SPD after a sign change; solved by SUNDIALS PCG with a Jacobi preconditioner.
+// SPD after a sign change; solved by SUNDIALS PCG with a two-level preconditioner: Jacobi plus
+// an exact solve of the layer-averaged (1D, tridiagonal) problem, which removes the slow axial
+// modes of a long pipe.
 #include "pellet/fluid/grid.hpp"
 
 #include <array>
@@ -36,6 +38,9 @@ private:
     Sundials* mSun = nullptr;
     std::vector<std::array<double, 6>> mCoef;
     std::vector<double> mOutlet, mDiag;
+    // The two-level preconditioner's coarse problem: one unknown per layer (R sums a layer's
+    // cells), A_c = R A R^T, tridiagonal; its LDL^T pivots and couplings.
+    std::vector<double> mCoarsePivot, mCoarseLower, mCoarseR, mCoarseX;
 };
 
 } // namespace pellet::fluid
