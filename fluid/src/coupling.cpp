@@ -326,7 +326,9 @@ std::vector<ParamSpec> volumeAveragedParams()
             realParam("absolute_tolerance", "m/s", "ARKStep absolute tolerance of eps u", 1e-6, 0.0, 1.0, true),
             realParam("pressure_tolerance", "-",
                       "PCG residual of the pressure equation relative to its right-hand side", 1e-9, 0.0, 1e-2, true),
-            boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true)};
+            boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true),
+            intParam("order", "order of the ARK IMEX method of the predictor (3: 24 evaluations per step, 4: 36)", 3, 2,
+                     5)};
 }
 
 std::vector<ParamSpec> axialParams()
@@ -431,6 +433,7 @@ void registerFluidPlugins(Registry& r)
                    s.absoluteTolerance = p.real("absolute_tolerance");
                    s.pressureTolerance = p.real("pressure_tolerance");
                    s.voidFractionRate = p.flag("void_fraction_rate");
+                   s.order = int(p.integer("order"));
                    return makeCoupling(p, ctx, makeVolumeAveragedModel(s));
                }});
     auto axial = couplingParams();

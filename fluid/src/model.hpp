@@ -85,6 +85,7 @@ struct VolumeAveragedSettings {
     double absoluteTolerance = 1e-6; ///< [m/s]
     double pressureTolerance = 1e-9; ///< PCG residual relative to the right-hand side
     bool voidFractionRate = true;    ///< keep d eps/dt in the continuity equation
+    int order = 3;                   ///< of the ARK method (2 to 5)
 };
 std::unique_ptr<FluidModel> makeVolumeAveragedModel(const VolumeAveragedSettings& settings);
 

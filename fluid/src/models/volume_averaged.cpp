@@ -79,6 +79,7 @@ public:
         check(ARKStepSetLinear(mArk, 0), "ARKStepSetLinear"); // the implicit (viscous) part is linear
         check(ARKStepSetPreconditioner(mArk, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
         check(ARKStepSetMaxNumSteps(mArk, 100000), "ARKStepSetMaxNumSteps");
+        check(ARKStepSetOrder(mArk, mSettings.order), "ARKStepSetOrder");
         mPressure = std::make_unique<PressureEquation>(grid);
         mPressure->assemble(mEps);
         updateFields(fields);
