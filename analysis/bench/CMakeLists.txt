@@ -8,7 +8,8 @@ if(PELLET_BUILD_TESTS)
 endif()
 
 add_executable(pellet-scaling scaling.cpp)
-target_link_libraries(pellet-scaling PRIVATE pellet::engine pellet_warnings)
+target_compile_definitions(pellet-scaling PRIVATE PELLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(pellet-scaling PRIVATE pellet_scenarios pellet_warnings)
 
 find_package(benchmark CONFIG REQUIRED)
 add_executable(pellet-micro micro.cpp)
