@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
-# The main job: installs what is missing, builds, runs the dry pipe scene (the reference
-# study's pipe, 300 tridisperse spheres settling), then analyses it (bed height, wall loads,
-# the shell's Voronoi map, force chains, regime) and writes the summaries and pictures to out/.
+# The main job: installs what is missing, builds, runs the reference study's validation case
+# (100 tridisperse spheres fluidized by water at U = 0.132 m/s in the D = 25.4 mm pipe: settle,
+# ramp 0.8 s, hold 60 s; scenarios/cases/fluidized_bed.toml), then analyses it (bed height
+# against the study's 4.80 cm, pressure drop against the buoyant weight, wall loads, the
+# shell's Voronoi map, regime) and writes the summaries and pictures to out/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh release
 mkdir -p out
-build/release/scenarios/pellet run scenarios/cases/pipe_settle.toml --out out/pipe_settle.h5
-build/release/scenarios/pellet analyze out/pipe_settle.h5 --window 0.1 --plots
-MPLBACKEND=Agg /usr/bin/python3 analysis/plots/pipe_summary.py out/pipe_settle.h5 out/pipe_settle
+build/release/scenarios/pellet run scenarios/cases/fluidized_bed.toml --out out/fluidized_bed.h5
+build/release/scenarios/pellet analyze out/fluidized_bed.h5 --window 58 --fluid-density 1000 --plots
+MPLBACKEND=Agg /usr/bin/python3 analysis/plots/fluidized_summary.py out/fluidized_bed.h5 out/fluidized_bed
