@@ -80,7 +80,7 @@ BedResult runBed(const BedVariant& v)
     before.back().duration = v.hold - v.averageOver;
     const auto t0 = std::chrono::steady_clock::now();
     const RunOutcome o = runStages(w, before, false, {});
-    double sumDp = 0.0, sumTop = 0.0;
+    double sumDp = 0.0, sumTop = 0.0, sumBottom = 0.0;
     std::size_t samples = 0;
     bool ok = o.status == RunStatus::Completed;
     if (!ok) r.failure = o.message;
@@ -99,6 +99,12 @@ BedResult runBed(const BedVariant& v)
         r.minVoidFraction = std::min(r.minVoidFraction, w.probes.at("fluid/min_void_fraction"));
         r.maxClippedCells = std::max(r.maxClippedCells, w.probes.at("fluid/clipped_cells"));
         r.maxOverlapRatio = std::max(r.maxOverlapRatio, w.maxOverlapRatio());
+        sumBottom += w.wallLoads()[0].normal.z; // the scene's first wall is the bottom
+        const double onParticles = w.probes.at("fluid/drag_on_particles_z");
+        r.maxExchangeMismatch =
+            std::max(r.maxExchangeMismatch, std::abs(w.probes.at("fluid/drag_from_cells_z") - onParticles) /
+                                                std::max(1e-30, std::abs(onParticles)));
+        r.maxContinuityResidual = std::max(r.maxContinuityResidual, w.probes.at("fluid/continuity_residual"));
         ++samples;
     }
     r.wallSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -107,6 +113,7 @@ BedResult runBed(const BedVariant& v)
     if (samples > 0) {
         r.pressureRatio = sumDp / double(samples) * area / weight;
         r.height = sumTop / double(samples);
+        r.bottomSupport = std::abs(sumBottom) / double(samples) / weight;
     }
     double solid = 0.0;
     for (std::size_t i = 0; i < w.particles.size(); ++i) {

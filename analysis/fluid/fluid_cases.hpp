@@ -31,6 +31,9 @@ struct BedResult {
     double minVoidFraction = 1.0;
     double maxClippedCells = 0.0;
     double maxOverlapRatio = 0.0;
+    double bottomSupport = 0.0;       ///< mean load on the bottom plane / W'
+    double maxExchangeMismatch = 0.0; ///< max |cells' drag - particles' drag| / |particles' drag|, every step
+    double maxContinuityResidual = 0.0;
     std::size_t aboveOutlet = 0; ///< particles within a diameter of the outlet screen at the end (entrained)
     double wallSeconds = 0.0;
     double simulated = 0.0;

@@ -64,6 +64,7 @@ public:
         t.deposit = mVoids->depositSeconds();
         t.filter = mVoids->filterSeconds();
         t.exchange = mSeconds.exchange; // spreading and sampling, their filters apart
+        t.model = mSeconds.model;
         t.predictor = mSeconds.predictor;
         t.pressure = mSeconds.pressure;
         t.interpolation = mSeconds.interpolation;
@@ -165,11 +166,9 @@ public:
         mVoids->spread(mMeanDrag, mCellDrag);
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
-        t0 = Clock::now();
-        mVoids->map(P.position, P.radius);
+        mVoids->map(P.position, P.radius); // timed inside: deposit and filter
         mEpsPrevious.swap(mEpsCurrent);
         mEpsCurrent = mVoids->voidFraction();
-        mSeconds.voidFraction += since(t0);
         if (mVoids->clippedCells() > 0) {
             ++mClipEvents;
             if (mClipEvents == 1 || mClipEvents % 1000 == 0)
@@ -195,9 +194,11 @@ public:
     void finish(World& w, RunStatus) override
     {
         if (mFluidSteps == 0) return;
-        w.probes["fluid/seconds_void_fraction"] = mSeconds.voidFraction;
-        w.probes["fluid/seconds_model"] = mSeconds.model;
-        w.probes["fluid/seconds_exchange"] = mSeconds.exchange;
+        const FluidTimings t = timings();
+        const std::pair<const char*, double> phases[] = {
+            {"deposit", t.deposit},     {"filter", t.filter},     {"exchange", t.exchange},          {"model", t.model},
+            {"predictor", t.predictor}, {"pressure", t.pressure}, {"interpolation", t.interpolation}};
+        for (const auto& [name, seconds] : phases) w.probes[std::string("fluid/seconds_") + name] = seconds;
     }
 
 private:
@@ -257,7 +258,7 @@ private:
     std::uint64_t mDemSteps = 0;
     std::size_t mParticles = 0;
     struct {
-        double voidFraction = 0, model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
+        double model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
     } mSeconds;
 };
 

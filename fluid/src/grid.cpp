@@ -81,7 +81,6 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
     const double cx = 0.5 * (xlo + xhi), cy = 0.5 * (ylo + yhi);
     const int nx = int(std::ceil(0.5 * (xhi - xlo) / h - 1e-9)), ny = int(std::ceil(0.5 * (yhi - ylo) / h - 1e-9));
     mOrigin = {cx, cy, region.zMin};
-    mK0 = 0;
 
     // The cross-section's cells, then the same pattern on every layer.
     std::vector<std::pair<std::array<int, 2>, double>> section;
@@ -100,11 +99,10 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
     auto grid = openvdb::Int32Grid::create(-1);
     auto acc = grid->getAccessor();
     for (int k = 0; k < mLayers; ++k) {
-        const double fz = layerHeight(k) / h;
         for (const auto& [ij, f] : section) {
             acc.setValue(openvdb::Coord(ij[0], ij[1], k), std::int32_t(mIjk.size()));
             mIjk.push_back({ij[0], ij[1], k});
-            mOpen.push_back(f * fz);
+            mOpen.push_back(f);
         }
     }
     mIndex = std::make_unique<Index>(grid);
@@ -181,8 +179,6 @@ void Grid::computeWalls(int nx, int ny)
 
 Grid::~Grid() = default;
 Grid::Grid(Grid&&) noexcept = default;
-
-double Grid::layerHeight(int l) const { return std::min(mH, mRegion.zMax - layerBottom(l)); }
 
 std::int32_t Grid::findInTree(int i, int j, int k) const { return mIndex->access.getValue(openvdb::Coord(i, j, k)); }
 

@@ -66,7 +66,7 @@ void PressureEquation::assemble(const std::vector<double>& eps)
             mDiag[c] += mCoef[c][std::size_t(f)];
         }
         if (g.layer(c) == g.layers() - 1) {
-            const double section = g.openFraction()[c] * h / g.layerHeight(g.layer(c));
+            const double section = g.openFraction()[c]; // whole layers: area fraction = volume fraction
             mDiag[c] += (mOutlet[c] = section * area / (0.5 * h) * eps[c]);
         }
     }

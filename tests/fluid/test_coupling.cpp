@@ -8,7 +8,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -75,51 +74,17 @@ duration = 0.9
     std::cout << "settling speed " << v << " m/s, eps at the sphere ~ " << w.probes["fluid/min_void_fraction"] << "\n";
 }
 
-namespace {
-
-/// The reference scene with a shorter protocol and the divided deposit (the test's speed).
-std::string shortFluidizedBed()
-{
-    std::ifstream in(std::string(PELLET_SOURCE_DIR) + "/scenarios/cases/fluidized_bed.toml");
-    std::stringstream s;
-    s << in.rdbuf();
-    std::string text = s.str();
-    auto replace = [&](const std::string& from, const std::string& to) {
-        const auto at = text.find(from);
-        if (at == std::string::npos) throw std::runtime_error("reference scene changed: no '" + from + "'");
-        text.replace(at, from.size(), to);
-    };
-    replace("duration = 60.0", "duration = 1.0");
-    replace("drag = \"gidaspow\"", "drag = \"gidaspow\"\ndeposit = \"divided\"");
-    const auto out = text.find("[output]"), next = text.find("[[stage]]", out);
-    text.erase(out, next - out); // no file
-    return text;
-}
-
-} // namespace
-
 TEST(FluidCoupling, FluidizedBedPressureDropCarriesTheBuoyantWeight)
 {
     // verification.md §2.2: above U_mf, dp A = W' (274 Pa for 100 spheres of 5.88 mm); the
-    // exchanged drag cancels to round-off. Mean over 1.2 s of the fluidized state.
-    Scene s = load(shortFluidizedBed());
-    World& w = *s.world;
-    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
-    double sumDp = 0.0, sumBottom = 0.0;
-    int samples = 0;
-    while (w.time < 4.0) {
-        ASSERT_TRUE(w.advance()) << *w.failure();
-        sumDp += w.probes.at("fluid/pressure_drop");
-        sumBottom += w.wallLoads()[0].normal.z;
-        ++samples;
-        const double onParticles = w.probes.at("fluid/drag_on_particles_z");
-        ASSERT_NEAR(w.probes.at("fluid/drag_from_cells_z"), onParticles, 1e-12 * std::abs(onParticles));
-    }
-    double weight = 0.0; // buoyant weight of the 100 tridisperse spheres
-    for (double r : w.particles.radius) weight += (2330.0 - 1000.0) * 9.81 * 4.0 / 3.0 * pi * r * r * r;
-    const double area = pi * 0.0127 * 0.0127;
-    EXPECT_NEAR(sumDp / samples * area / weight, 1.0, 0.01);
-    EXPECT_LT(std::abs(sumBottom / samples) / weight, 0.01) << "the bed rests on the bottom: not fluidized";
+    // exchanged drag cancels to round-off every step. Mean over the last second of 1.5 s held.
+    fluidcases::BedVariant v;
+    v.label = "bed";
+    const auto r = fluidcases::runBed(v);
+    ASSERT_TRUE(r.completed) << r.failure;
+    EXPECT_NEAR(r.pressureRatio, 1.0, 0.01);
+    EXPECT_LT(r.bottomSupport, 0.01) << "the bed rests on the bottom: not fluidized";
+    EXPECT_LT(r.maxExchangeMismatch, 1e-12);
 }
 
 namespace {
@@ -223,21 +188,14 @@ TEST(FluidCoupling, MinimumFluidizationFromThePressureDropCurve)
 
 TEST(FluidCoupling, AxialModelBedCarriesTheBuoyantWeight)
 {
-    // The axial model on the reference bed: dp A = W' plus the fluid's wall friction (small).
-    std::string text = shortFluidizedBed();
-    text.replace(text.find("model = \"plug\""), std::string("model = \"plug\"").size(), "model = \"axial\"");
-    Scene s = load(text);
-    World& w = *s.world;
-    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
-    double sumDp = 0.0;
-    int samples = 0;
-    while (w.time < 4.0) {
-        ASSERT_TRUE(w.advance()) << *w.failure();
-        sumDp += w.probes.at("fluid/pressure_drop");
-        ++samples;
-    }
-    double weight = 0.0;
-    for (double r : w.particles.radius) weight += (2330.0 - 1000.0) * 9.81 * 4.0 / 3.0 * pi * r * r * r;
-    EXPECT_NEAR(sumDp / samples * pi * 0.0127 * 0.0127 / weight, 1.0, 0.02);
-    EXPECT_LT(w.probes.at("fluid/continuity_residual"), 0.01);
+    // The axial model on the reference bed: dp A = W' plus the fluid's own wall friction, which
+    // the 1D momentum balance adds to the drop (measured 1.007, hence 2 % rather than 1 %).
+    fluidcases::BedVariant v;
+    v.label = "axial";
+    v.model = "axial";
+    const auto r = fluidcases::runBed(v);
+    ASSERT_TRUE(r.completed) << r.failure;
+    EXPECT_NEAR(r.pressureRatio, 1.0, 0.02);
+    EXPECT_LT(r.maxExchangeMismatch, 1e-12);
+    EXPECT_LT(r.maxContinuityResidual, 0.01);
 }

@@ -90,11 +90,13 @@ TEST(DragLaws, SwitchPointsAreTakenOnTheDocumentedSide)
 
 TEST(DragLaws, IsolatedStokesSphereHasFhatOne)
 {
-    // Fhat -> 1 for an isolated sphere in Stokes flow (the normalisation's definition).
-    for (const char* name : {"schiller_naumann", "wen_yu", "di_felice", "koch_hill", "beetstra", "tenneti"}) {
-        const double f = evaluateFhat(*findDragLaw(name), 1.0 - 1e-9, 1e-6);
-        EXPECT_NEAR(f, 1.0, name == std::string("di_felice") ? 0.05 : 0.01) << name;
-    }
+    // Fhat -> 1 for an isolated sphere in Stokes flow (the normalisation's definition). At
+    // Re = 1e-6 the inertial terms are below 1 % (Schiller-Naumann: 0.15 Re^0.687 = 1.2e-5).
+    for (const char* name : {"schiller_naumann", "wen_yu", "koch_hill", "beetstra", "tenneti"})
+        EXPECT_NEAR(evaluateFhat(*findDragLaw(name), 1.0 - 1e-9, 1e-6), 1.0, 0.01) << name;
+    // Dallavalle's C_D = (0.63 + 4.8/sqrt(Re))^2 tends to 4.8^2 24/Re: Di Felice's Fhat to
+    // 4.8^2/24 = 0.96, plus 2 x 0.63 x 4.8 sqrt(Re)/24 = 2.5e-4 at Re = 1e-6.
+    EXPECT_NEAR(evaluateFhat(*findDragLaw("di_felice"), 1.0 - 1e-9, 1e-6), 0.96, 1e-3);
 }
 
 TEST(DragLibrary, MissingFileIsAClearError)

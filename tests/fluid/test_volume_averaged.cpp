@@ -63,7 +63,7 @@ TEST(VolumeAveraged, LaminarPipeFlowIsPoiseuille)
         if (g.layer(c) != g.layers() / 2) continue;
         const Vec3 x = g.center(c);
         const double r = std::hypot(x.x, x.y);
-        flow += fluid->velocity()[c].z * g.openVolume(c) / g.layerHeight(g.layer(c));
+        flow += fluid->velocity()[c].z * g.openVolume(c) / g.cellSize();
         if (std::getenv("PELLET_DEBUG"))
             std::cout << r << " " << g.openFraction()[c] << " " << fluid->velocity()[c].z << "\n";
         if (g.openFraction()[c] < 0.999) continue;

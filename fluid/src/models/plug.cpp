@@ -46,7 +46,7 @@ public:
             const double epsLayer = fluidVolume[k] / volume[k];
             const double dynamic = dragZ[k] / volume[k] / epsLayer; // -(dp/dz - rho g_z)
             dpdz[k] = fluid.density * fluid.gravity.z - dynamic;
-            report.pressureDrop += dynamic * grid.layerHeight(l);
+            report.pressureDrop += dynamic * grid.cellSize();
         }
         for (std::size_t c = 0; c < n; ++c) {
             fields.velocity[c] = {0.0, 0.0, U / eps[c]};

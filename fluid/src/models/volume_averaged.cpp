@@ -133,7 +133,7 @@ private:
     /// Cross-section fraction of cell c (the open fraction of its axial faces).
     double section(std::size_t c) const
     {
-        return mGrid->openFraction()[c] * mGrid->cellSize() / mGrid->layerHeight(mGrid->layer(c));
+        return mGrid->openFraction()[c]; // layers are whole: the volume fraction is the area fraction
     }
     bool bottom(std::size_t c) const { return mGrid->layer(c) == 0; }
     bool topLayer(std::size_t c) const { return mGrid->layer(c) == mGrid->layers() - 1; }

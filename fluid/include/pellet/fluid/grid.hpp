@@ -69,10 +69,9 @@ public:
     double wallDistance(std::size_t c) const { return mWallDistance[c]; }
 
     /// Axial slabs: layer of cell c counted from the inlet, and the number of layers.
-    int layer(std::size_t c) const { return mIjk[c][2] - mK0; }
+    int layer(std::size_t c) const { return mIjk[c][2]; }
     int layers() const { return mLayers; }
     double layerBottom(int l) const { return mRegion.zMin + l * mH; }
-    double layerHeight(int l) const; ///< h, or less for the top layer
 
 private:
     void computeWalls(int nx, int ny);
@@ -80,7 +79,7 @@ private:
     Region mRegion;
     double mH;
     Vec3 mOrigin; ///< low corner of cell (0, 0, 0)
-    int mK0 = 0, mLayers = 0, mNx = 0, mNy = 0;
+    int mLayers = 0, mNx = 0, mNy = 0;
     std::int32_t mPerLayer = 0;
     std::vector<std::int32_t> mSection; ///< (2 nx) x (2 ny) cross-section -> index within a layer
     std::vector<std::array<int, 3>> mIjk;
