@@ -2,10 +2,6 @@
 
 #include "pellet/engine/parallel.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/parallel_reduce.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -18,8 +14,6 @@
 namespace pellet {
 
 namespace {
-
-constexpr std::size_t kGrain = kParallelGrain;
 
 using Clock = std::chrono::steady_clock;
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
@@ -398,9 +392,9 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
         WallContactColumn& c = cols[w];
         const bool listed = walls[w]->displacement() == c.displacementAtBuild;
         const std::size_t count = listed ? c.candidates.size() : P.size();
-        loads[w] = tbb::parallel_deterministic_reduce(
-            tbb::blocked_range<std::size_t>(0, count, kGrain), WallLoad{},
-            [&](const tbb::blocked_range<std::size_t>& range, WallLoad l) {
+        loads[w] = deterministicReduce(
+            count, WallLoad{},
+            [&](const IndexRange& range, WallLoad l) {
                 for (std::size_t k = range.begin(); k != range.end(); ++k) {
                     const std::size_t i = listed ? c.candidates[k] : k;
                     {
@@ -557,9 +551,9 @@ void World::firstHalfKick(double& maxDisplacement2)
     auto& P = particles;
     const bool implicit = P.hasImplicitForce();
     const auto& ref = mPairs.referencePosition;
-    maxDisplacement2 = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, P.size(), kGrain), 0.0,
-        [&](const tbb::blocked_range<std::size_t>& r, double m) {
+    maxDisplacement2 = orderFreeReduce(
+        P.size(), 0.0,
+        [&](const IndexRange& r, double m) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 kick(P, i, h, implicit);
                 if (P.flags[i] & kFlagFixed) continue;
@@ -577,9 +571,9 @@ bool World::secondHalfKick()
     const double h = 0.5 * settings.dt;
     auto& P = particles;
     const bool implicit = P.hasImplicitForce();
-    const bool finite = tbb::parallel_reduce(
-        tbb::blocked_range<std::size_t>(0, P.size(), kGrain), true,
-        [&](const tbb::blocked_range<std::size_t>& r, bool ok) {
+    const bool finite = orderFreeReduce(
+        P.size(), true,
+        [&](const IndexRange& r, bool ok) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) {
                 kick(P, i, h, implicit);
                 if (!(P.flags[i] & kFlagFixed)) P.omega[i] += (h * P.invInertia[i]) * P.torque[i];

@@ -42,6 +42,10 @@ struct CouplingSettings {
     int interval = 50;
     ForceSwitches forces;
     double addedMassCoefficient = 0.5;
+    /// Sample the fields at the fluid steps only and hold the drag coefficient, the fluid
+    /// velocity and the explicit forces for the k DEM steps between (as CFDEM couples); the
+    /// drag stays implicit in each step's particle velocity.
+    bool holdBetweenFluidSteps = false;
 };
 
 using Clock = std::chrono::steady_clock;
@@ -104,9 +108,18 @@ public:
     void addForces(World& w) override
     {
         const auto t0 = Clock::now();
-        addFluidForces(w);
+        if (mSettings.holdBetweenFluidSteps && !mResample && mParticles == w.particles.size())
+            addHeldForces(w.particles);
+        else
+            addFluidForces(w);
+        mResample = false;
         mSeconds.interpolation += since(t0);
         ++mDemSteps;
+    }
+
+    void addHeldForces(ParticleStore& P) const
+    {
+        for (std::size_t i = 0; i < P.size(); ++i) P.force[i] += mHeldForce[P.id[i]];
     }
 
     void addFluidForces(World& w)
@@ -114,7 +127,13 @@ public:
         auto& P = w.particles;
         mParticles = P.size();
         const std::size_t n = P.size();
-        const double alpha = std::min(1.0, double(w.step - mLastFluidStep) / mSettings.interval);
+        // Held forces come from the newest void fraction; sampled ones interpolate in time.
+        const double alpha =
+            mSettings.holdBetweenFluidSteps ? 1.0 : std::min(1.0, double(w.step - mLastFluidStep) / mSettings.interval);
+        if (mSettings.holdBetweenFluidSteps) {
+            const ParticleId top = n ? *std::max_element(P.id.begin(), P.id.end()) : 0;
+            mHeldForce.assign(std::size_t(top) + 1, Vec3{});
+        }
         mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
         mSlipTarget.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
@@ -130,8 +149,11 @@ public:
             mRe[i] = std::max(1e-12, mFluid.density * mD[i] * eps * norm(u - P.velocity[i]) / mFluid.viscosity);
             mSlipTarget[i] = u;
             const double v = volume(P.radius[i]);
-            if (mSettings.forces.pressureGradient) P.force[i] -= v * sample(s, mSampledPressureGradient);
-            if (mSettings.forces.viscousStress) P.force[i] += v * sample(s, mSampledViscousStress);
+            Vec3 f;
+            if (mSettings.forces.pressureGradient) f -= v * sample(s, mSampledPressureGradient);
+            if (mSettings.forces.viscousStress) f += v * sample(s, mSampledViscousStress);
+            P.force[i] += f;
+            if (mSettings.holdBetweenFluidSteps) mHeldForce[P.id[i]] = f;
         }
         if (!mSettings.forces.drag) return;
         const pellet_drag_batch batch{
@@ -163,7 +185,10 @@ public:
                 mMeanDrag[i] = (1.0 / interval) * P.implicitForce.impulse[i];
                 P.implicitForce.impulse[i] = {};
             }
-        mVoids->spread(mMeanDrag, mCellDrag);
+        if (mModel->layered())
+            mVoids->spreadLayers(mMeanDrag, mExchangedDrag);
+        else
+            mVoids->spread(mMeanDrag, mExchangedDrag);
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
         mVoids->map(P.position, P.radius); // timed inside: deposit and filter
@@ -178,15 +203,18 @@ public:
         }
 
         t0 = Clock::now();
-        const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval,
-                                                   {&mEpsCurrent, &mEpsPrevious, &mCellDrag}, mFields);
+        ExchangeState exchange{&mEpsCurrent, &mEpsPrevious, nullptr, nullptr};
+        (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
+        const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval, exchange, mFields);
         mSeconds.model += since(t0);
-        for (std::size_t c = 0; c < mGrid->size(); ++c)
-            if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
-                throw StepFailure("the " + mModel->name() + " fluid model produced a non-finite field in cell " +
-                                  std::to_string(c) + " at z = " + std::to_string(mGrid->center(c).z) + " m");
+        if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
+            for (std::size_t c = 0; c < mGrid->size(); ++c)
+                if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
+                    throw StepFailure("the " + mModel->name() + " fluid model produced a non-finite field in cell " +
+                                      std::to_string(c) + " at z = " + std::to_string(mGrid->center(c).z) + " m");
         prepareSampling();
         mLastFluidStep = w.step;
+        mResample = true;
         ++mFluidSteps;
         publish(w, report);
     }
@@ -211,11 +239,34 @@ private:
     {
         auto t0 = Clock::now();
         const double filterBefore = mVoids->filterSeconds();
-        mSampledPressureGradient = mFields.pressureGradient;
-        mVoids->adjoint(mSampledPressureGradient);
-        mSampledViscousStress = mFields.viscousStress;
-        if (mSettings.forces.viscousStress && hasNonZero(mSampledViscousStress)) mVoids->adjoint(mSampledViscousStress);
+        adjoint(mFields.pressureGradient, mSampledPressureGradient);
+        if (mSettings.forces.viscousStress && hasNonZero(mFields.viscousStress))
+            adjoint(mFields.viscousStress, mSampledViscousStress);
+        else
+            mSampledViscousStress.assign(mGrid->size(), Vec3{});
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
+    }
+    /// A layered model's fields are uniform over each layer: their adjoint is the 1D filter.
+    void adjoint(const std::vector<Vec3>& field, std::vector<Vec3>& sampled)
+    {
+        if (!mModel->layered()) {
+            sampled = field;
+            return mVoids->adjoint(sampled);
+        }
+        const std::size_t perLayer = mGrid->cellsPerLayer(), layers = std::size_t(mGrid->layers());
+        mLayerField.resize(layers);
+        for (std::size_t l = 0; l < layers; ++l) mLayerField[l] = field[l * perLayer];
+        mVoids->adjointLayers(mLayerField);
+        sampled.resize(field.size());
+        for (std::size_t l = 0; l < layers; ++l)
+            std::fill_n(sampled.begin() + std::ptrdiff_t(l * perLayer), perLayer, mLayerField[l]);
+    }
+    /// One vectorisable pass: a sum is finite only if every term is (or it overflowed).
+    static bool allFinite(const std::vector<Vec3>& f)
+    {
+        double sum = 0.0;
+        for (const auto& v : f) sum += 0.0 * (v.x + v.y + v.z);
+        return std::isfinite(sum);
     }
     static bool hasNonZero(const std::vector<Vec3>& f)
     {
@@ -224,13 +275,12 @@ private:
 
     void publish(World& w, const ModelReport& r) const
     {
-        double minEps = 1.0, dragParticles = 0.0, dragCells = 0.0;
-        for (double e : mEpsCurrent) minEps = std::min(minEps, e);
+        double dragParticles = 0.0, dragCells = 0.0;
         for (const auto& f : mMeanDrag) dragParticles += f.z;
-        for (const auto& f : mCellDrag) dragCells += f.z;
+        for (const auto& f : mExchangedDrag) dragCells += f.z;
         w.probes["fluid/pressure_drop"] = r.pressureDrop;
         w.probes["fluid/superficial_velocity"] = r.superficialVelocity;
-        w.probes["fluid/min_void_fraction"] = minEps;
+        w.probes["fluid/min_void_fraction"] = mVoids->minimum();
         w.probes["fluid/clipped_cells"] = double(mVoids->clippedCells());
         w.probes["fluid/drag_on_particles_z"] = dragParticles;
         w.probes["fluid/drag_from_cells_z"] = dragCells;
@@ -253,10 +303,13 @@ private:
     CellFields mFields;
     std::vector<double> mEpsPrevious, mEpsCurrent;
     std::vector<double> mEpsP, mRe, mD, mFhat;
-    std::vector<Vec3> mSlipTarget, mMeanDrag, mCellDrag, mSampledPressureGradient, mSampledViscousStress;
+    std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag, mLayerField, mSampledPressureGradient,
+        mSampledViscousStress;
     std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
     std::uint64_t mDemSteps = 0;
     std::size_t mParticles = 0;
+    bool mResample = true;
+    std::vector<Vec3> mHeldForce; ///< explicit fluid force by particle id (held between fluid steps)
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
     } mSeconds;
@@ -315,6 +368,11 @@ std::vector<ParamSpec> couplingParams()
         stringParam("drag", "built-in drag law", "gidaspow", laws),
         stringParam("drag_library", "a shared library with a user's drag law (overrides drag; docs/fluid.md)", ""),
         intParam("coupling_interval", "DEM steps per fluid step", 50, 1, 100000),
+        stringParam("force_update",
+                    "\"every_step\": the particles sample the fields each DEM step (eps interpolated in time); "
+                    "\"fluid_step\": at fluid steps only, the forces then held (drag still implicit in v; faster, "
+                    "docs/fluid.md gives the cost in accuracy)",
+                    "every_step", {"every_step", "fluid_step"}),
         forcesParam(),
         realParam("added_mass_coefficient", "-", "C_a of the added mass C_a rho_f V_p", 0.5, 0.0, 10.0),
     };
@@ -382,6 +440,7 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
     s.voids.bigParticleFactor = p.real("big_particle_factor");
     s.voids.minVoidFraction = p.real("min_void_fraction");
     s.interval = int(p.integer("coupling_interval"));
+    s.holdBetweenFluidSteps = p.string("force_update") == "fluid_step";
     s.addedMassCoefficient = p.real("added_mass_coefficient");
     s.forces = {false, false, false, false};
     for (const auto& f : p.get<std::vector<std::string>>("forces")) {

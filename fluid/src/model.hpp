@@ -33,8 +33,10 @@ struct CellFields {
 struct ExchangeState {
     const std::vector<double>* voidFraction = nullptr;         ///< per cell, at the end of the step
     const std::vector<double>* previousVoidFraction = nullptr; ///< per cell, at its start
-    const std::vector<Vec3>* dragOnParticles =
-        nullptr; ///< mean drag the fluid gave the particles in each cell over the last interval [N]
+    /// The mean drag the fluid gave the particles over the last interval [N]: per cell, or for a
+    /// layered model per axial layer (the other is null).
+    const std::vector<Vec3>* dragOnParticles = nullptr;
+    const std::vector<Vec3>* dragOnLayers = nullptr;
 };
 
 /// Diagnostics a model reports after each step.
@@ -52,6 +54,10 @@ class FluidModel {
 public:
     virtual ~FluidModel() = default;
     virtual std::string name() const = 0;
+    /// A layered model reads the exchanged drag as layer totals and returns a pressure gradient
+    /// and a viscous stress uniform over each layer; the coupling then filters both in 1D, which
+    /// is exact and far cheaper (VoidFraction::spreadLayers).
+    virtual bool layered() const { return false; }
     /// Sets the fields at time t (fluid at rest or the initial inflow).
     virtual void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) = 0;
     /// Advances the fluid from t to t + dt.

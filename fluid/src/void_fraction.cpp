@@ -140,9 +140,11 @@ void VoidFraction::map(std::span<const Vec3> position, std::span<const double> r
     if (mSettings.scheme == VoidScheme::Diffusion) filter(mSolid, mWarmVolume);
     mFilterSeconds += since(t0);
     mClipped = 0;
+    mMinimum = 1.0;
     for (std::size_t c = 0; c < mSolid.size(); ++c) {
         const double eps = 1.0 - mSolid[c] / mGrid.openVolume(c);
-        if (eps < mSettings.minVoidFraction) ++mClipped;
+        mClipped += eps < mSettings.minVoidFraction;
+        mMinimum = std::min(mMinimum, eps);
         mEps[c] = std::max(eps, mSettings.minVoidFraction);
     }
 }
@@ -192,46 +194,20 @@ inline double largest(const Vec3& a) { return std::max({std::abs(a.x), std::abs(
 template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T>& guess)
 {
     const Grid& g = mGrid;
-    const double b = mSettings.filterLength;
-    if (b <= 0.0 || g.size() == 0 || mDeposit.cell.empty()) return;
-    const double h = g.cellSize();
-    const double kappa = b * b / (4.0 * mSettings.filterSteps); // D dT per step [m^2]
-
+    if (mSettings.filterLength <= 0.0 || g.size() == 0 || mDeposit.cell.empty()) return;
     // The window of layers: cells are stored layer by layer, so it is an index range.
-    int l0 = g.layers(), l1 = -1;
-    for (auto c : mDeposit.cell) l0 = std::min(l0, g.layer(std::size_t(c))), l1 = std::max(l1, g.layer(std::size_t(c)));
-    const int margin = int(std::ceil(4.0 * b / h));
-    l0 = std::max(0, l0 - margin), l1 = std::min(g.layers() - 1, l1 + margin);
+    const auto [l0, l1] = window();
     const std::size_t c0 = std::size_t(l0) * g.cellsPerLayer(), n = std::size_t(l1 - l0 + 1) * g.cellsPerLayer();
-
-    // The matrix V + kappa L of the window in CSR (off-diagonals only; the diagonal apart).
-    mDiag.assign(n, 0.0);
-    mOffset.assign(n + 1, 0);
-    mColumn.clear();
-    mValue.clear();
-    for (std::size_t c = 0; c < n; ++c) {
-        double d = g.openVolume(c0 + c);
-        for (int f = 0; f < 6; ++f) {
-            const std::int64_t nb = g.neighbors(c0 + c)[std::size_t(f)] - std::int64_t(c0);
-            if (nb < 0 || nb >= std::int64_t(n)) continue;
-            const double a = kappa * g.faceFraction(c0 + c, f) * h; // kappa A_f / h
-            d += a;
-            mColumn.push_back(std::uint32_t(nb));
-            mValue.push_back(a);
-        }
-        mDiag[c] = d;
-        mOffset[c + 1] = std::uint32_t(mColumn.size());
-    }
-    auto apply = [&](const std::vector<T>& x, std::vector<T>& y) {
-        for (std::size_t c = 0; c < n; ++c) {
-            T s = mDiag[c] * x[c];
-            for (std::uint32_t k = mOffset[c]; k < mOffset[c + 1]; ++k) s -= mValue[k] * x[mColumn[k]];
-            y[c] = s;
-        }
+    const FilterMatrix& A = filterMatrix(c0, n);
+    auto apply = [&](const std::vector<T>& x, std::size_t c) {
+        T s = A.diag[c] * x[c];
+        for (std::size_t f = 0; f < 6; ++f) s -= A.value[c][f] * x[A.column[c][f]];
+        return s;
     };
 
+    auto& [conc, r, z, p, ap, rhs] = buffers<T>();
+    for (auto* v : {&conc, &r, &z, &p, &ap, &rhs}) v->resize(n);
     T total{};
-    std::vector<T> conc(n), r(n), z(n), p(n), ap(n), rhs(n);
     for (std::size_t c = 0; c < n; ++c) {
         total += amount[c0 + c];
         conc[c] = (1.0 / g.openVolume(c0 + c)) * amount[c0 + c];
@@ -240,34 +216,38 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     guess.steps.resize(std::size_t(mSettings.filterSteps));
     for (int step = 0; step < mSettings.filterSteps; ++step) {
         // Jacobi-preconditioned conjugate gradients from the last fluid step's solution.
-        for (std::size_t c = 0; c < n; ++c) rhs[c] = g.openVolume(c0 + c) * conc[c];
-        auto& last = guess.steps[std::size_t(step)];
-        if (warmStart) conc = last;
-        apply(conc, ap);
-        T rz{};
         double bmax = 0.0;
         for (std::size_t c = 0; c < n; ++c) {
-            r[c] = rhs[c] - ap[c];
-            z[c] = (1.0 / mDiag[c]) * r[c];
-            p[c] = z[c];
-            rz += mul(r[c], z[c]);
+            rhs[c] = g.openVolume(c0 + c) * conc[c];
             bmax = std::max(bmax, largest(rhs[c]));
         }
+        auto& last = guess.steps[std::size_t(step)];
+        if (warmStart) conc = last;
+        T rz{};
+        double rmax = 0.0;
+        for (std::size_t c = 0; c < n; ++c) {
+            r[c] = rhs[c] - apply(conc, c);
+            z[c] = A.inverseDiag[c] * r[c];
+            p[c] = z[c];
+            rz += mul(r[c], z[c]);
+            rmax = std::max(rmax, largest(r[c]));
+        }
         const double tol = mSettings.filterTolerance * bmax;
-        for (int it = 0; it < 1000; ++it) {
-            double rmax = 0.0;
-            for (std::size_t c = 0; c < n; ++c) rmax = std::max(rmax, largest(r[c]));
-            if (rmax <= tol) break;
-            apply(p, ap);
+        for (int it = 0; it < 1000 && rmax > tol; ++it) {
             T pAp{};
-            for (std::size_t c = 0; c < n; ++c) pAp += mul(p[c], ap[c]);
+            for (std::size_t c = 0; c < n; ++c) {
+                ap[c] = apply(p, c);
+                pAp += mul(p[c], ap[c]);
+            }
             const T alpha = ratio(rz, pAp);
             T rzNew{};
+            rmax = 0.0;
             for (std::size_t c = 0; c < n; ++c) {
                 conc[c] += mul(alpha, p[c]);
                 r[c] -= mul(alpha, ap[c]);
-                z[c] = (1.0 / mDiag[c]) * r[c];
+                z[c] = A.inverseDiag[c] * r[c];
                 rzNew += mul(r[c], z[c]);
+                rmax = std::max(rmax, largest(r[c]));
             }
             const T beta = ratio(rzNew, rz);
             rz = rzNew;
@@ -284,6 +264,93 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     }
     const T shift = (1.0 / volume) * (total - after);
     for (std::size_t c = 0; c < n; ++c) amount[c0 + c] = g.openVolume(c0 + c) * (conc[c] + shift);
+}
+
+/// The filter's matrix V + kappa L over a window, kept while the window stays (it moves only
+/// when the bed's extent crosses a layer). A missing neighbour (a wall, the window's ends)
+/// points at the cell itself with a zero coefficient, so every row has six terms.
+const VoidFraction::FilterMatrix& VoidFraction::filterMatrix(std::size_t c0, std::size_t n)
+{
+    FilterMatrix& A = mMatrix;
+    if (A.first == c0 && A.diag.size() == n) return A;
+    const Grid& g = mGrid;
+    const double h = g.cellSize();
+    const double kappa = mSettings.filterLength * mSettings.filterLength / (4.0 * mSettings.filterSteps); // D dT
+    A.first = c0;
+    A.diag.assign(n, 0.0);
+    A.inverseDiag.assign(n, 0.0);
+    A.column.assign(n, {});
+    A.value.assign(n, {});
+    for (std::size_t c = 0; c < n; ++c) {
+        double d = g.openVolume(c0 + c);
+        for (int f = 0; f < 6; ++f) {
+            const std::int64_t nb = g.neighbors(c0 + c)[std::size_t(f)] - std::int64_t(c0);
+            const bool inside = nb >= 0 && nb < std::int64_t(n);
+            const double a = inside ? kappa * g.faceFraction(c0 + c, f) * h : 0.0; // kappa A_f / h
+            d += a;
+            A.column[c][std::size_t(f)] = inside ? std::uint32_t(nb) : std::uint32_t(c);
+            A.value[c][std::size_t(f)] = a;
+        }
+        A.diag[c] = d;
+        A.inverseDiag[c] = 1.0 / d;
+    }
+    return A;
+}
+
+VoidFraction::Window VoidFraction::window() const
+{
+    const Grid& g = mGrid;
+    Window w{g.layers(), -1};
+    for (auto c : mDeposit.cell)
+        w.first = std::min(w.first, g.layer(std::size_t(c))), w.last = std::max(w.last, g.layer(std::size_t(c)));
+    const int margin = int(std::ceil(4.0 * mSettings.filterLength / g.cellSize()));
+    return {std::max(0, w.first - margin), std::min(g.layers() - 1, w.last + margin)};
+}
+
+void VoidFraction::filterLayers(std::vector<Vec3>& conc, Window w)
+{
+    // Each step: C_k + beta (2 C_k - C_k-1 - C_k+1) = C_k^old with beta = kappa / h^2 and
+    // zero flux at the window's ends; a tridiagonal (Thomas) solve.
+    const double h = mGrid.cellSize();
+    const double beta = mSettings.filterLength * mSettings.filterLength / (4.0 * mSettings.filterSteps) / (h * h);
+    const int n = w.last - w.first + 1;
+    if (n <= 1) return;
+    std::vector<double> upper(static_cast<std::size_t>(n));
+    std::vector<Vec3> x(static_cast<std::size_t>(n));
+    for (int step = 0; step < mSettings.filterSteps; ++step) {
+        double previousUpper = 0.0;
+        for (int k = 0; k < n; ++k) {
+            const double lower = k > 0 ? -beta : 0.0, up = k + 1 < n ? -beta : 0.0;
+            const double diag = 1.0 - lower - up - lower * previousUpper;
+            const Vec3 prev = k > 0 ? x[std::size_t(k - 1)] : Vec3{};
+            x[std::size_t(k)] = (1.0 / diag) * (conc[std::size_t(w.first + k)] - lower * prev);
+            upper[std::size_t(k)] = previousUpper = up / diag;
+        }
+        for (int k = n - 2; k >= 0; --k) x[std::size_t(k)] -= upper[std::size_t(k)] * x[std::size_t(k + 1)];
+        for (int k = 0; k < n; ++k) conc[std::size_t(w.first + k)] = x[std::size_t(k)];
+    }
+}
+
+void VoidFraction::spreadLayers(std::span<const Vec3> perParticle, std::vector<Vec3>& perLayer)
+{
+    const Grid& g = mGrid;
+    perLayer.assign(std::size_t(g.layers()), Vec3{});
+    for (std::size_t p = 0; p + 1 < mDeposit.start.size() && p < perParticle.size(); ++p)
+        for (std::uint32_t k = mDeposit.start[p]; k < mDeposit.start[p + 1]; ++k)
+            perLayer[std::size_t(g.layer(std::size_t(mDeposit.cell[k])))] += mDeposit.weight[k] * perParticle[p];
+    if (mSettings.scheme != VoidScheme::Diffusion || mSettings.filterLength <= 0.0 || mDeposit.cell.empty()) return;
+    auto t0 = Clock::now();
+    // Every layer has the same open volume: concentrations and totals filter alike.
+    filterLayers(perLayer, window());
+    mFilterSeconds += since(t0);
+}
+
+void VoidFraction::adjointLayers(std::vector<Vec3>& field)
+{
+    if (mSettings.scheme != VoidScheme::Diffusion || mSettings.filterLength <= 0.0 || mDeposit.cell.empty()) return;
+    auto t0 = Clock::now();
+    filterLayers(field, window());
+    mFilterSeconds += since(t0);
 }
 
 } // namespace pellet::fluid

@@ -4,9 +4,11 @@
 #include "pellet/engine/vec3.hpp"
 #include "pellet/fluid/grid.hpp"
 
+#include <array>
 #include <cstdint>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace pellet::fluid {
@@ -44,6 +46,7 @@ public:
     /// Solid volume per cell after the filter, unclipped [m^3]; sums to the particles' volume.
     const std::vector<double>& solidVolume() const { return mSolid; }
     std::size_t clippedCells() const { return mClipped; }
+    double minimum() const { return mMinimum; } ///< the smallest eps of the last map, before clipping
     const Deposit& deposit() const { return mDeposit; }
     /// Wall seconds spent depositing and filtering (volume, momentum and fields) so far.
     double depositSeconds() const { return mDepositSeconds; }
@@ -60,7 +63,22 @@ public:
     /// as a concentration (the filter's transpose).
     void adjoint(std::vector<Vec3>& field);
 
+    /// The layer totals of spread() (per layer, [N]) and the adjoint of a field uniform over
+    /// each layer (one value per layer), by the filter's 1D form: the region is prismatic
+    /// (every column spans all layers with one open area, and a vertical face's open fraction
+    /// is its cells'), so the layer sums of the 3D filter obey the same backward-Euler steps
+    /// in 1D exactly (docs/fluid.md, "Layered models"). For the plug and axial models, which
+    /// read layer totals and return layer-uniform gradients.
+    void spreadLayers(std::span<const Vec3> perParticle, std::vector<Vec3>& perLayer);
+    void adjointLayers(std::vector<Vec3>& perLayerField);
+
 private:
+    struct Window {
+        int first = 0, last = -1; ///< layers of the filter's window
+    };
+    Window window() const;
+    /// filterSteps backward-Euler steps of the 1D filter on per-layer concentrations.
+    void filterLayers(std::vector<Vec3>& concentration, Window w);
     void depositParticle(const Vec3& x, double r);
     template <class T> struct WarmStart;
     template <class T> void filter(std::vector<T>& amount, WarmStart<T>& guess);
@@ -71,6 +89,7 @@ private:
     Deposit mDeposit;
     std::vector<double> mSolid, mEps;
     std::size_t mClipped = 0;
+    double mMinimum = 1.0;
     double mDepositSeconds = 0.0, mFilterSeconds = 0.0;
     // Each filter step's last solution, the next solve's first guess (the bed moves little
     // between fluid steps): one set for the volume, one for the momentum.
@@ -80,9 +99,27 @@ private:
     };
     WarmStart<double> mWarmVolume;
     WarmStart<Vec3> mWarmMomentum, mWarmField;
-    // The filter's matrix diag(V) + kappa L over its window, in CSR.
-    std::vector<double> mDiag, mValue;
-    std::vector<std::uint32_t> mOffset, mColumn;
+    struct FilterMatrix {
+        std::size_t first = 0; ///< the window's first cell
+        std::vector<double> diag, inverseDiag;
+        std::vector<std::array<std::uint32_t, 6>> column;
+        std::vector<std::array<double, 6>> value;
+    };
+    const FilterMatrix& filterMatrix(std::size_t firstCell, std::size_t count);
+    FilterMatrix mMatrix;
+    // The conjugate-gradient vectors, kept to spare the allocations.
+    template <class T> struct Buffers {
+        std::vector<T> conc, r, z, p, ap, rhs;
+    };
+    Buffers<double> mScalarBuffers;
+    Buffers<Vec3> mVectorBuffers;
+    template <class T> Buffers<T>& buffers()
+    {
+        if constexpr (std::is_same_v<T, double>)
+            return mScalarBuffers;
+        else
+            return mVectorBuffers;
+    }
 };
 
 } // namespace pellet::fluid

@@ -221,3 +221,50 @@ TEST(VoidFraction, SpreadMomentumSumsToTheParticlesToRoundOff)
         for (int d = 0; d < 3; ++d) EXPECT_NEAR(sum[d], total[d], 1e-14) << name << " component " << d;
     }
 }
+
+// The layered models' 1D filter (docs/fluid.md, "Layered models") must give what the 3D filter
+// gives: the layer totals of the spread force, and the adjoint of a layer-uniform field (which
+// the 3D filter keeps uniform over each layer), to the 3D solver's tolerance.
+TEST(VoidFraction, TheOneDimensionalFilterMatchesTheLayerSumsOfTheThreeDimensionalOne)
+{
+    const Grid g(pipe(0.0127, 0.0, 0.12), 2.94e-3);
+    const Bed bed = randomBed(80, 11);
+    std::vector<Vec3> force;
+    for (std::size_t k = 0; k < bed.position.size(); ++k)
+        force.push_back({1e-3 * std::sin(double(k)), -2e-3 * std::cos(double(k)), 1e-3 + 1e-4 * double(k)});
+    VoidSettings s;
+    s.filterLength = 5.88e-3;
+    s.filterTolerance = 1e-10;
+    VoidFraction vf(g, s);
+    vf.map(bed.position, bed.radius);
+
+    std::vector<Vec3> cells, layers;
+    vf.spread(force, cells);
+    vf.spreadLayers(force, layers);
+    ASSERT_EQ(layers.size(), std::size_t(g.layers()));
+    std::vector<Vec3> sums(layers.size());
+    for (std::size_t c = 0; c < cells.size(); ++c) sums[std::size_t(g.layer(c))] += cells[c];
+    double largest = 0.0, worst = 0.0;
+    for (std::size_t l = 0; l < sums.size(); ++l)
+        for (int d = 0; d < 3; ++d) {
+            largest = std::max(largest, std::abs(sums[l][d]));
+            worst = std::max(worst, std::abs(sums[l][d] - layers[l][d]));
+        }
+    EXPECT_GT(largest, 1e-3);
+    EXPECT_LT(worst / largest, 1e-8);
+
+    // A field varying along z only, e.g. a pressure gradient.
+    std::vector<Vec3> perLayer(std::size_t(g.layers())), field(g.size());
+    for (std::size_t l = 0; l < perLayer.size(); ++l)
+        perLayer[l] = {0.1 * double(l), std::cos(0.3 * double(l)), l > 20 ? 1e4 : -9810.0};
+    for (std::size_t c = 0; c < field.size(); ++c) field[c] = perLayer[std::size_t(g.layer(c))];
+    vf.adjoint(field);
+    vf.adjointLayers(perLayer);
+    worst = 0.0;
+    for (std::size_t c = 0; c < field.size(); ++c)
+        for (int d = 0; d < 3; ++d)
+            worst = std::max(worst, std::abs(field[c][d] - perLayer[std::size_t(g.layer(c))][d]));
+    EXPECT_LT(worst, 1e-8 * 1e4);
+    EXPECT_GT(std::abs(perLayer[20].z - perLayer[21].z), 1e3); // the filter did act, not too much
+    EXPECT_LT(std::abs(perLayer[20].z - perLayer[21].z), 19810.0 * 0.9);
+}

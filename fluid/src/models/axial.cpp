@@ -47,6 +47,7 @@ public:
         SUNContext_Free(&mCtx);
     }
     std::string name() const override { return "axial"; }
+    bool layered() const override { return true; }
 
     void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
     {
@@ -93,7 +94,7 @@ public:
         ModelReport report;
         if (dt <= 0.0) return report;
         mFluid = fluid;
-        layerAverages(grid, *ex.voidFraction, *ex.previousVoidFraction, *ex.dragOnParticles);
+        layerAverages(grid, *ex.voidFraction, *ex.previousVoidFraction, *ex.dragOnLayers);
         mDt = dt;
         const auto t0 = std::chrono::steady_clock::now();
         check(ARKStepReInit(mArk, explicitRhs, implicitRhs, t, mY), "ReInit");
@@ -130,18 +131,16 @@ private:
         std::vector<double> volume(std::size_t(L), 0.0);
         std::fill(mEpsLayer.begin(), mEpsLayer.end(), 0.0);
         std::fill(mEpsOld.begin(), mEpsOld.end(), 0.0);
-        std::fill(mDrag.begin(), mDrag.end(), 0.0);
         for (std::size_t c = 0; c < g.size(); ++c) {
             const auto l = std::size_t(g.layer(c));
             volume[l] += g.openVolume(c);
             mEpsLayer[l] += eps[c] * g.openVolume(c);
             mEpsOld[l] += old[c] * g.openVolume(c);
-            mDrag[l] += drag[c].z;
         }
         for (std::size_t l = 0; l < std::size_t(L); ++l) {
             mEpsLayer[l] /= volume[l];
             mEpsOld[l] /= volume[l];
-            mDrag[l] /= volume[l]; // [N/m^3]
+            mDrag[l] = drag[l].z / volume[l]; // [N/m^3]
         }
     }
 

@@ -12,46 +12,46 @@ namespace {
 class PlugModel final : public FluidModel {
 public:
     std::string name() const override { return "plug"; }
+    bool layered() const override { return true; }
 
     void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
     {
         const std::vector<double> ones(grid.size(), 1.0);
-        const std::vector<Vec3> none(grid.size());
-        advance(grid, fluid, t, 0.0, {&ones, &ones, &none}, fields);
+        const std::vector<Vec3> none(std::size_t(grid.layers()));
+        ExchangeState ex;
+        ex.voidFraction = ex.previousVoidFraction = &ones;
+        ex.dragOnLayers = &none;
+        advance(grid, fluid, t, 0.0, ex, fields);
     }
 
     ModelReport advance(const Grid& grid, const FluidProperties& fluid, double t, double dt, const ExchangeState& ex,
                         CellFields& fields) override
     {
-        const std::size_t n = grid.size();
+        const std::size_t n = grid.size(), perLayer = grid.cellsPerLayer();
         const auto& eps = *ex.voidFraction;
-        const auto& drag = *ex.dragOnParticles;
+        const auto& drag = *ex.dragOnLayers;
         const double U = fluid.superficialVelocity(t + dt);
-        const int L = grid.layers();
-        std::vector<double> volume(std::size_t(L), 0.0), fluidVolume(std::size_t(L), 0.0), dragZ(std::size_t(L), 0.0);
-        for (std::size_t c = 0; c < n; ++c) {
-            const auto l = std::size_t(grid.layer(c));
-            volume[l] += grid.openVolume(c);
-            fluidVolume[l] += eps[c] * grid.openVolume(c);
-            dragZ[l] += drag[c].z;
-        }
         fields.velocity.resize(n);
         fields.pressureGradient.resize(n);
         fields.viscousStress.assign(n, Vec3{});
         ModelReport report;
         report.superficialVelocity = U;
-        std::vector<double> dpdz(static_cast<std::size_t>(L));
-        for (int l = 0; l < L; ++l) {
-            const auto k = std::size_t(l);
-            const double epsLayer = fluidVolume[k] / volume[k];
-            const double dynamic = dragZ[k] / volume[k] / epsLayer; // -(dp/dz - rho g_z)
-            dpdz[k] = fluid.density * fluid.gravity.z - dynamic;
+        // Cells are stored layer by layer: layer l is the index range [l perLayer, (l+1) perLayer).
+        for (std::size_t l = 0, c0 = 0; l < std::size_t(grid.layers()); ++l, c0 += perLayer) {
+            double fluidVolume = 0.0, volume = 0.0;
+            for (std::size_t c = c0; c < c0 + perLayer; ++c) {
+                fluidVolume += eps[c] * grid.openVolume(c);
+                volume += grid.openVolume(c);
+            }
+            const double epsLayer = fluidVolume / volume;
+            const double dynamic = drag[l].z / volume / epsLayer; // -(dp/dz - rho g_z)
             report.pressureDrop += dynamic * grid.cellSize();
-        }
-        for (std::size_t c = 0; c < n; ++c) {
-            fields.velocity[c] = {0.0, 0.0, U / eps[c]};
-            fields.pressureGradient[c] = {fluid.density * fluid.gravity.x, fluid.density * fluid.gravity.y,
-                                          dpdz[std::size_t(grid.layer(c))]};
+            const Vec3 gradient{fluid.density * fluid.gravity.x, fluid.density * fluid.gravity.y,
+                                fluid.density * fluid.gravity.z - dynamic};
+            for (std::size_t c = c0; c < c0 + perLayer; ++c) {
+                fields.velocity[c] = {0.0, 0.0, U / eps[c]};
+                fields.pressureGradient[c] = gradient;
+            }
         }
         return report;
     }

@@ -1,10 +1,13 @@
 #pragma once
 /// @file parallel.hpp
-/// The two parallel patterns pellet uses, both independent of the number of threads:
+/// The parallel patterns pellet uses, all independent of the number of threads:
 /// - forEachIndex: a loop whose iterations write disjoint entries (no reduction at all);
-/// - deterministicSum: a reduction whose tree is fixed by a constant chunk size
-///   (tbb::parallel_deterministic_reduce splits a range the same way whatever runs it), so
-///   floating-point sums are bitwise reproducible.
+/// - deterministicReduce / deterministicSum: a reduction whose tree is fixed by a constant
+///   chunk size (tbb::parallel_deterministic_reduce splits a range the same way whatever runs
+///   it), so floating-point sums are bitwise reproducible;
+/// - orderFreeReduce: a reduction whose join is exact in any order (max, and).
+/// A range of at most one chunk runs inline: the scheduler's fixed cost (about a microsecond a
+/// call) would otherwise dominate small scenes, and one chunk is what the scheduler would run.
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
@@ -15,20 +18,37 @@
 namespace pellet {
 
 inline constexpr std::size_t kParallelGrain = 256;
+using IndexRange = tbb::blocked_range<std::size_t>;
 
 template <class F> void forEachIndex(std::size_t n, F&& f)
 {
-    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kParallelGrain),
-                      [&](const tbb::blocked_range<std::size_t>& r) {
-                          for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
-                      });
+    auto chunk = [&](const IndexRange& r) {
+        for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
+    };
+    if (n <= kParallelGrain)
+        chunk(IndexRange(0, n, kParallelGrain));
+    else
+        tbb::parallel_for(IndexRange(0, n, kParallelGrain), chunk);
+}
+
+/// body(range, partial) -> partial; join(a, b) -> a + b in a tree fixed by n alone.
+template <class T, class Body, class Join> T deterministicReduce(std::size_t n, T identity, Body&& body, Join&& join)
+{
+    if (n <= kParallelGrain) return body(IndexRange(0, n, kParallelGrain), identity);
+    return tbb::parallel_deterministic_reduce(IndexRange(0, n, kParallelGrain), identity, body, join);
+}
+
+template <class T, class Body, class Join> T orderFreeReduce(std::size_t n, T identity, Body&& body, Join&& join)
+{
+    if (n <= kParallelGrain) return body(IndexRange(0, n, kParallelGrain), identity);
+    return tbb::parallel_reduce(IndexRange(0, n, kParallelGrain), identity, body, join);
 }
 
 template <class T, class F> T deterministicSum(std::size_t n, F&& term)
 {
-    return tbb::parallel_deterministic_reduce(
-        tbb::blocked_range<std::size_t>(0, n, kParallelGrain), T{},
-        [&](const tbb::blocked_range<std::size_t>& r, T s) {
+    return deterministicReduce(
+        n, T{},
+        [&](const IndexRange& r, T s) {
             for (std::size_t i = r.begin(); i != r.end(); ++i) s += term(i);
             return s;
         },
