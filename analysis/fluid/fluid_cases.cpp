@@ -40,10 +40,22 @@ std::string number(double v)
     return s.str();
 }
 
+/// Sets a key of the [fluid] table: an existing line is replaced, else the key follows `model`.
+void setFluidKey(std::string& text, const std::string& key, const std::string& value)
+{
+    const auto fluid = text.find("[fluid]");
+    const auto at = text.find("\n" + key + " = ", fluid);
+    if (at != std::string::npos) text.erase(at + 1, text.find('\n', at + 1) - at);
+    const auto model = text.find('\n', text.find("\nmodel = ", fluid) + 1);
+    text.insert(model + 1, key + " = " + value + "\n");
+}
+
 std::string variantScene(const BedVariant& v)
 {
     std::string t = referenceScene();
-    replace(t, "model = \"plug\"", "model = \"" + v.model + "\"\ndeposit = \"" + v.deposit + "\"");
+    replace(t, "model = \"plug\"", "model = \"" + v.model + "\"");
+    setFluidKey(t, "deposit", "\"" + v.deposit + "\"");
+    setFluidKey(t, "force_update", "\"" + v.forceUpdate + "\"");
     replace(t, "drag = \"gidaspow\"",
             "drag = \"" + v.drag + "\"" + (v.filterLength > 0.0 ? "\nfilter_length = " + number(v.filterLength) : ""));
     replace(t, "inlet_velocity = 0.132", "inlet_velocity = " + number(v.inletVelocity));
@@ -80,7 +92,7 @@ BedResult runBed(const BedVariant& v)
     before.back().duration = v.hold - v.averageOver;
     const auto t0 = std::chrono::steady_clock::now();
     const RunOutcome o = runStages(w, before, false, {});
-    double sumDp = 0.0, sumTop = 0.0, sumBottom = 0.0;
+    double sumDp = 0.0, sumTop = 0.0, sumTop2 = 0.0, sumBottom = 0.0;
     std::size_t samples = 0;
     bool ok = o.status == RunStatus::Completed;
     if (!ok) r.failure = o.message;
@@ -96,6 +108,7 @@ BedResult runBed(const BedVariant& v)
             top = std::max(top, w.particles.position[i].z + w.particles.radius[i]);
         sumDp += w.probes.at("fluid/pressure_drop");
         sumTop += top;
+        sumTop2 += top * top;
         r.minVoidFraction = std::min(r.minVoidFraction, w.probes.at("fluid/min_void_fraction"));
         r.maxClippedCells = std::max(r.maxClippedCells, w.probes.at("fluid/clipped_cells"));
         r.maxOverlapRatio = std::max(r.maxOverlapRatio, w.maxOverlapRatio());
@@ -113,6 +126,7 @@ BedResult runBed(const BedVariant& v)
     if (samples > 0) {
         r.pressureRatio = sumDp / double(samples) * area / weight;
         r.height = sumTop / double(samples);
+        r.heightSpread = std::sqrt(std::max(0.0, sumTop2 / double(samples) - r.height * r.height));
         r.bottomSupport = std::abs(sumBottom) / double(samples) / weight;
     }
     double solid = 0.0;

@@ -17,6 +17,7 @@ struct BedVariant {
     int couplingInterval = 50;
     std::string model = "plug";
     std::string deposit = "divided";
+    std::string forceUpdate = "every_step";
     std::string drag = "gidaspow";
     double filterLength = 0.0;                   ///< [m], 0: the default (one diameter)
     double settle = 0.6, ramp = 0.3, hold = 1.5; ///< [s]
@@ -28,6 +29,7 @@ struct BedResult {
     std::string failure;        ///< the run's diagnosis when it failed
     double pressureRatio = 0.0; ///< mean dp A / W' over the window
     double height = 0.0;        ///< mean max(z + r) [m]
+    double heightSpread = 0.0;  ///< its standard deviation over the window [m]
     double minVoidFraction = 1.0;
     double maxClippedCells = 0.0;
     double maxOverlapRatio = 0.0;

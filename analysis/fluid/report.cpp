@@ -114,6 +114,36 @@ int main(int argc, char** argv)
            << " | " << r.height * 100 << " |\n";
         std::cerr << law << ": " << r.bedVoidFraction << "\n";
     }
+    // 4. What the coupling's speed knobs cost: the reference protocol, a longer hold.
+    md << "\n## The coupling's speed knobs and what they cost\n\n"
+       << "The reference case as the main job runs it (settle 1 s, ramp 0.8 s), held 10 s; H and dp\n"
+       << "averaged over the last 8 s; sd: the standard deviation of H(t) over that window (the mean\n"
+       << "is far better known than that, but the samples are correlated over about a second).\n"
+       << "`deposit`: exact sphere-cell overlaps or 29 sub-volumes; `force_update`: fields sampled\n"
+       << "every DEM step, or at fluid steps only and held (the drag stays implicit in v); k: DEM\n"
+       << "steps per fluid step. One thread; x real time = simulated / wall seconds, the wall time\n"
+       << "including this program's own per-step sampling (plain runs: analysis/bench/results/).\n\n"
+       << "| deposit | force_update | k | H [cm] | sd [cm] | dp A / W' | wall s | x real time |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
+    struct Knobs {
+        const char* deposit;
+        const char* forceUpdate;
+        int k;
+    };
+    for (const Knobs& kn : {Knobs{"exact", "every_step", 50}, Knobs{"divided", "every_step", 50},
+                            Knobs{"exact", "fluid_step", 50}, Knobs{"divided", "fluid_step", 50},
+                            Knobs{"divided", "fluid_step", 100}, Knobs{"divided", "fluid_step", 200}}) {
+        BedVariant v;
+        v.deposit = kn.deposit;
+        v.forceUpdate = kn.forceUpdate;
+        v.couplingInterval = kn.k;
+        v.settle = 1.0, v.ramp = 0.8, v.hold = 10.0, v.averageOver = 8.0;
+        const BedResult r = runBed(v);
+        md << std::setprecision(3) << "| " << kn.deposit << " | " << kn.forceUpdate << " | " << kn.k << " | "
+           << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | " << r.heightSpread * 100
+           << " | " << r.pressureRatio << " | " << r.wallSeconds << " | " << r.simulated / r.wallSeconds << " |\n";
+        std::cerr << kn.deposit << " " << kn.forceUpdate << " " << kn.k << ": H " << r.height << "\n";
+    }
     std::ofstream out(argv[1]);
     out << md.str();
     return out ? 0 : 1;

@@ -361,6 +361,10 @@ std::vector<ParamSpec> couplingParams()
                            "diffusion: filter bandwidth b (D T = b^2/4); default one (largest) particle diameter",
                            std::nullopt, 0.0, 1e3)),
         intParam("filter_steps", "diffusion: backward-Euler steps of the filter", 2, 1, 100),
+        realParam("filter_tolerance", "-",
+                  "diffusion: residual of each filter solve relative to its largest right-hand side; the void "
+                  "fraction's error is below about a quarter of it (the total stays exact)",
+                  1e-4, 1e-12, 1e-2),
         realParam("big_particle_factor", "-", "big_particle: radius of the spreading sphere over the particle's", 2.0,
                   1.0, 10.0),
         realParam("min_void_fraction", "-", "void fractions below this are clipped, with a warning", 0.1, 0.0, 0.9,
@@ -380,14 +384,18 @@ std::vector<ParamSpec> couplingParams()
 
 std::vector<ParamSpec> volumeAveragedParams()
 {
-    return {realParam("relative_tolerance", "-", "ARKStep relative tolerance of the momentum predictor", 1e-4, 0.0, 0.1,
-                      true),
-            realParam("absolute_tolerance", "m/s", "ARKStep absolute tolerance of eps u", 1e-6, 0.0, 1.0, true),
-            realParam("pressure_tolerance", "-",
-                      "PCG residual of the pressure equation relative to its right-hand side", 1e-9, 0.0, 1e-2, true),
-            boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true),
-            intParam("order", "order of the ARK IMEX method of the predictor (3: 24 evaluations per step, 4: 36)", 3, 2,
-                     5)};
+    return {
+        realParam("relative_tolerance", "-", "ARKStep relative tolerance of the momentum predictor", 1e-4, 0.0, 0.1,
+                  true),
+        realParam("absolute_tolerance", "m/s", "ARKStep absolute tolerance of eps u", 1e-6, 0.0, 1.0, true),
+        realParam("pressure_tolerance", "-", "PCG residual of the pressure equation relative to its right-hand side",
+                  1e-9, 0.0, 1e-2, true),
+        boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true),
+        intParam("order", "order of the ARK IMEX method of the predictor (3: 24 evaluations per step, 4: 36)", 3, 2, 5),
+        realParam("grad_div", "m^2/s",
+                  "grad-div stabilisation gamma grad(div(eps u) + d eps/dt) in the predictor (implicit); 0: off; "
+                  "docs/fluid.md, \"volume_averaged\"",
+                  0.0, 0.0, 1e3)};
 }
 
 std::vector<ParamSpec> axialParams()
@@ -437,6 +445,7 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
     s.filterLengthGiven = p.given("filter_length");
     if (s.filterLengthGiven) s.voids.filterLength = p.real("filter_length");
     s.voids.filterSteps = int(p.integer("filter_steps"));
+    s.voids.filterTolerance = p.real("filter_tolerance");
     s.voids.bigParticleFactor = p.real("big_particle_factor");
     s.voids.minVoidFraction = p.real("min_void_fraction");
     s.interval = int(p.integer("coupling_interval"));
@@ -494,6 +503,7 @@ void registerFluidPlugins(Registry& r)
                    s.pressureTolerance = p.real("pressure_tolerance");
                    s.voidFractionRate = p.flag("void_fraction_rate");
                    s.order = int(p.integer("order"));
+                   s.gradDiv = p.real("grad_div");
                    return makeCoupling(p, ctx, makeVolumeAveragedModel(s));
                }});
     auto axial = couplingParams();

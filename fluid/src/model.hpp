@@ -92,6 +92,7 @@ struct VolumeAveragedSettings {
     double pressureTolerance = 1e-9; ///< PCG residual relative to the right-hand side
     bool voidFractionRate = true;    ///< keep d eps/dt in the continuity equation
     int order = 3;                   ///< of the ARK method (2 to 5)
+    double gradDiv = 0.0;            ///< grad-div coefficient gamma [m^2/s]; 0: off
 };
 std::unique_ptr<FluidModel> makeVolumeAveragedModel(const VolumeAveragedSettings& settings);
 

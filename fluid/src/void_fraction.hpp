@@ -22,7 +22,7 @@ struct VoidSettings {
     bool exactDeposit = true;       ///< diffusion: exact sphere-cell overlaps, else the 29 sub-volumes
     double filterLength = 0.0;      ///< diffusion bandwidth b [m], D T = b^2 / 4 (Sun & Xiao 2015)
     int filterSteps = 2;            ///< backward-Euler steps of the filter
-    double filterTolerance = 1e-6;  ///< residual of each filter solve, relative to the largest right-hand side
+    double filterTolerance = 1e-4;  ///< residual of each filter solve, relative to the largest right-hand side
     double bigParticleFactor = 2.0; ///< enlargement of the big-particle sphere's radius
     double minVoidFraction = 0.2;   ///< clipping floor (a logged safety net)
 };

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <string>
 
 using namespace pellet;
 
@@ -47,9 +48,15 @@ duration = 1.0
 
 } // namespace
 
-TEST(VolumeAveraged, LaminarPipeFlowIsPoiseuille)
+/// The steady Poiseuille flow conserves mass, so the grad-div term must leave it unchanged
+/// (a wrong sign or stencil would distort or destabilise it).
+class LaminarPipe : public ::testing::TestWithParam<double> {};
+
+TEST_P(LaminarPipe, FlowIsPoiseuille)
 {
-    Scene s = loadSceneText(kEmptyPipe, "pipe.toml", builtinRegistry());
+    std::string text = kEmptyPipe;
+    text.replace(text.find("forces = []"), 11, "forces = []\ngrad_div = " + std::to_string(GetParam()));
+    Scene s = loadSceneText(text, "pipe.toml", builtinRegistry());
     prepareScene(s, false);
     World& w = *s.world;
     ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
@@ -86,6 +93,11 @@ TEST(VolumeAveraged, LaminarPipeFlowIsPoiseuille)
               << worst / (2 * U) << " of the centre-line velocity\n";
     EXPECT_LT(w.probes.at("fluid/continuity_residual"), 1e-6);
 }
+
+INSTANTIATE_TEST_SUITE_P(VolumeAveraged, LaminarPipe, ::testing::Values(0.0, 1e-3),
+                         [](const ::testing::TestParamInfo<double>& p) {
+                             return p.param > 0.0 ? "WithGradDiv" : "Plain";
+                         });
 
 TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
 {

@@ -94,6 +94,8 @@ public:
         const std::size_t n = grid.size();
         const std::vector<double>& epsOld = *ex.previousVoidFraction;
         mEps = *ex.voidFraction;
+        mEpsOld = &epsOld;
+        mDt = dt;
         for (std::size_t c = 0; c < n; ++c) mDrag[c] = (*ex.dragOnParticles)[c];
         mTime = t;
         mPressure->assemble(mEps); // eps changed
@@ -198,8 +200,50 @@ private:
     // --- momentum: implicit part (viscous, no slip at walls, inflow Dirichlet) ----------
     static int implicitRhs(sunrealtype t, N_Vector yv, N_Vector dv, void* self)
     {
-        static_cast<VolumeAveraged*>(self)->viscousPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), true);
+        auto& m = *static_cast<VolumeAveraged*>(self);
+        m.viscousPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), true);
+        if (m.mSettings.gradDiv > 0.0) m.addGradDiv(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv));
         return 0;
+    }
+
+    /// Grad-div stabilisation: d(eps u)/dt += gamma grad D with D = div(eps u) + d eps/dt the
+    /// continuity residual of the predicted field (face fluxes from the mean of the two cells;
+    /// the inflow given, the outlet open). Zero for a field that conserves mass, it damps the
+    /// divergent modes the projection would otherwise remove in one kick (Olshanskii & Reusken
+    /// 2004). Affine in y, so it belongs to the linear implicit part.
+    void addGradDiv(double t, const double* y, double* dy)
+    {
+        const Grid& g = *mGrid;
+        const std::size_t n = g.size();
+        mResidual.assign(n, 0.0);
+        for (std::size_t c = 0; c < n; ++c) {
+            double out = 0.0;
+            for (int d = 0; d < 3; ++d) {
+                const auto up = g.neighbors(c)[std::size_t(2 * d + 1)];
+                if (up >= 0) {
+                    const double flux = g.faceFraction(c, 2 * d + 1) * area() * 0.5 *
+                                        (y[3 * c + std::size_t(d)] + y[3 * std::size_t(up) + std::size_t(d)]);
+                    out += flux;
+                    mResidual[std::size_t(up)] -= flux / g.openVolume(std::size_t(up));
+                } else if (d == 2 && topLayer(c)) {
+                    out += section(c) * area() * y[3 * c + 2];
+                }
+            }
+            if (bottom(c)) out -= mFluid.superficialVelocity(t) * section(c) * area();
+            mResidual[c] += out / g.openVolume(c);
+            if (mSettings.voidFractionRate && mEpsOld) mResidual[c] += (mEps[c] - (*mEpsOld)[c]) / mDt;
+        }
+        // The residual's gradient, zero beyond walls, inlet and outlet.
+        const double h = g.cellSize(), gamma = mSettings.gradDiv;
+        for (std::size_t c = 0; c < n; ++c)
+            for (int d = 0; d < 3; ++d) {
+                const auto lo = g.neighbors(c)[std::size_t(2 * d)], hi = g.neighbors(c)[std::size_t(2 * d + 1)];
+                double sum = 0.0;
+                int count = 0;
+                if (lo >= 0) sum += (mResidual[c] - mResidual[std::size_t(lo)]) / h, ++count;
+                if (hi >= 0) sum += (mResidual[std::size_t(hi)] - mResidual[c]) / h, ++count;
+                if (count) dy[3 * c + std::size_t(d)] += gamma * sum / count;
+            }
     }
     /// d(eps u)/dt from div(eps nu grad u) (withEps) or nu lap u per cell (for div tau).
     void viscousPart(double t, const double* y, double* dy, bool withEps) const
@@ -389,7 +433,9 @@ private:
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
     double mTime = 0.0, mLastStep = 0.0;
-    std::vector<double> mEps, mP, mViscousDiag;
+    std::vector<double> mEps, mP, mViscousDiag, mResidual;
+    const std::vector<double>* mEpsOld = nullptr; ///< eps at the start of the fluid step
+    double mDt = 1.0;
     std::vector<Vec3> mU, mGradP, mDrag;
     std::vector<std::array<double, 3>> mFlux; ///< volume fluxes of eps u through the +x, +y, +z faces [m^3/s]
 };
