@@ -58,6 +58,7 @@ std::string variantScene(const BedVariant& v)
     setFluidKey(t, "force_update", "\"" + v.forceUpdate + "\"");
     replace(t, "drag = \"gidaspow\"",
             "drag = \"" + v.drag + "\"" + (v.filterLength > 0.0 ? "\nfilter_length = " + number(v.filterLength) : ""));
+    replace(t, "seed = 20261212", "seed = " + std::to_string(v.seed));
     replace(t, "inlet_velocity = 0.132", "inlet_velocity = " + number(v.inletVelocity));
     replace(t, "cell_size = 2.94e-3", "cell_size = " + number(v.cellSize));
     replace(t, "coupling_interval = 50", "coupling_interval = " + std::to_string(v.couplingInterval));

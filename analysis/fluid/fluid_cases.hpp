@@ -18,6 +18,7 @@ struct BedVariant {
     std::string model = "plug";
     std::string deposit = "divided";
     std::string forceUpdate = "every_step";
+    long seed = 20261212; ///< of the random insertion
     std::string drag = "gidaspow";
     double filterLength = 0.0;                   ///< [m], 0: the default (one diameter)
     double settle = 0.6, ramp = 0.3, hold = 1.5; ///< [s]

@@ -117,31 +117,34 @@ int main(int argc, char** argv)
     // 4. What the coupling's speed knobs cost: the reference protocol, a longer hold.
     md << "\n## The coupling's speed knobs and what they cost\n\n"
        << "The reference case as the main job runs it (settle 1 s, ramp 0.8 s), held 10 s; H and dp\n"
-       << "averaged over the last 8 s; sd: the standard deviation of H(t) over that window (the mean\n"
-       << "is far better known than that, but the samples are correlated over about a second).\n"
-       << "`deposit`: exact sphere-cell overlaps or 29 sub-volumes; `force_update`: fields sampled\n"
-       << "every DEM step, or at fluid steps only and held (the drag stays implicit in v); k: DEM\n"
-       << "steps per fluid step. One thread; x real time = simulated / wall seconds, the wall time\n"
-       << "including this program's own per-step sampling (plain runs: analysis/bench/results/).\n\n"
-       << "| deposit | force_update | k | H [cm] | sd [cm] | dp A / W' | wall s | x real time |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
+       << "averaged over the last 8 s; sd: the standard deviation of H(t) over that window (the\n"
+       << "fluctuation, not the uncertainty of the mean). The last row repeats the first with another\n"
+       << "insertion seed: the spread of 8-s means between two equivalent runs, against which the\n"
+       << "knobs' effects are to be read. `deposit`: exact sphere-cell overlaps or 29 sub-volumes;\n"
+       << "`force_update`: fields sampled every DEM step, or at fluid steps only and held (the drag\n"
+       << "stays implicit in v); k: DEM steps per fluid step. Their speed: analysis/bench/results/.\n\n"
+       << "| deposit | force_update | k | seed | H [cm] | sd [cm] | dp A / W' |\n"
+       << "|---|---|---|---|---|---|---|\n";
     struct Knobs {
         const char* deposit;
         const char* forceUpdate;
         int k;
+        long seed;
     };
-    for (const Knobs& kn : {Knobs{"exact", "every_step", 50}, Knobs{"divided", "every_step", 50},
-                            Knobs{"exact", "fluid_step", 50}, Knobs{"divided", "fluid_step", 50},
-                            Knobs{"divided", "fluid_step", 100}, Knobs{"divided", "fluid_step", 200}}) {
+    for (const Knobs& kn : {Knobs{"exact", "every_step", 50, 20261212}, Knobs{"divided", "every_step", 50, 20261212},
+                            Knobs{"exact", "fluid_step", 50, 20261212}, Knobs{"divided", "fluid_step", 50, 20261212},
+                            Knobs{"divided", "fluid_step", 100, 20261212},
+                            Knobs{"divided", "fluid_step", 200, 20261212}, Knobs{"exact", "every_step", 50, 7}}) {
         BedVariant v;
         v.deposit = kn.deposit;
         v.forceUpdate = kn.forceUpdate;
         v.couplingInterval = kn.k;
+        v.seed = kn.seed;
         v.settle = 1.0, v.ramp = 0.8, v.hold = 10.0, v.averageOver = 8.0;
         const BedResult r = runBed(v);
-        md << std::setprecision(3) << "| " << kn.deposit << " | " << kn.forceUpdate << " | " << kn.k << " | "
-           << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | " << r.heightSpread * 100
-           << " | " << r.pressureRatio << " | " << r.wallSeconds << " | " << r.simulated / r.wallSeconds << " |\n";
+        md << std::setprecision(3) << "| " << kn.deposit << " | " << kn.forceUpdate << " | " << kn.k << " | " << kn.seed
+           << " | " << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | "
+           << r.heightSpread * 100 << " | " << r.pressureRatio << " |\n";
         std::cerr << kn.deposit << " " << kn.forceUpdate << " " << kn.k << ": H " << r.height << "\n";
     }
     std::ofstream out(argv[1]);

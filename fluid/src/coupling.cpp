@@ -79,6 +79,17 @@ public:
         return t;
     }
     ForcePhase forcePhase() const override { return ForcePhase::AfterContacts; }
+    std::optional<PointFields> pointFields() const override
+    {
+        PointFields f;
+        f.points = &mCellCenters;
+        f.pointVolume = &mCellVolumes;
+        f.scalars = {{"void_fraction", &mEpsCurrent}};
+        f.vectors = {{"velocity", &mFields.velocity},
+                     {"pressure_gradient", &mFields.pressureGradient},
+                     {"viscous_stress", &mFields.viscousStress}};
+        return f;
+    }
 
     void setup(World& w, bool /*restarting*/) override
     {
@@ -90,6 +101,10 @@ public:
                       << " m) larger than the cells (" << mSettings.cellSize
                       << " m): the void fraction will clip and the bed may freeze; use \"diffusion\"\n";
         mGrid.emplace(mSettings.region, mSettings.cellSize);
+        mCellCenters.resize(mGrid->size());
+        mCellVolumes.resize(mGrid->size());
+        for (std::size_t c = 0; c < mGrid->size(); ++c)
+            mCellCenters[c] = mGrid->center(c), mCellVolumes[c] = mGrid->openVolume(c);
         mVoids.emplace(*mGrid, mSettings.voids);
         if (mSettings.forces.drag) P.enableImplicitForce();
         if (mSettings.forces.addedMass)
@@ -301,7 +316,8 @@ private:
     std::optional<Grid> mGrid;
     std::optional<VoidFraction> mVoids;
     CellFields mFields;
-    std::vector<double> mEpsPrevious, mEpsCurrent;
+    std::vector<double> mEpsPrevious, mEpsCurrent, mCellVolumes;
+    std::vector<Vec3> mCellCenters;
     std::vector<double> mEpsP, mRe, mD, mFhat;
     std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag, mLayerField, mSampledPressureGradient,
         mSampledViscousStress;

@@ -9,6 +9,7 @@
 #include "pellet/engine/world.hpp"
 #include "pellet/plugins/builtin.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -29,18 +30,26 @@ struct Sample {
     std::map<std::string, double> probes;
 };
 
+/// Point fields written with a snapshot (for the XDMF sidecar).
+struct FieldInfo {
+    std::string plugin;
+    std::size_t points;
+    std::vector<std::string> scalars, vectors;
+};
+
 struct SnapshotInfo {
     std::string group;
     double time;
     std::size_t particles;
+    std::vector<FieldInfo> fields;
 };
 
 class Hdf5Output final : public Plugin {
 public:
     Hdf5Output(std::filesystem::path path, std::string sceneText, double snapshotInterval, double seriesInterval,
-               bool contacts)
+               bool contacts, std::int64_t fieldsEvery)
         : mPath(std::move(path)), mSceneText(std::move(sceneText)), mSnapshotInterval(snapshotInterval),
-          mSeriesInterval(seriesInterval), mContacts(contacts)
+          mSeriesInterval(seriesInterval), mContacts(contacts), mFieldsEvery(fieldsEvery)
     {
     }
     std::string_view name() const override { return "hdf5 output"; }
@@ -150,8 +159,38 @@ private:
         h5::write(g, "mass", P.mass);
         h5::write(g, "material", P.material);
         if (mContacts) writeContacts(g, w);
-        mSnapshots.push_back({name.str(), w.time, P.size()});
+        std::vector<FieldInfo> fields;
+        if (mFieldsEvery > 0 && mSnapshots.size() % std::size_t(mFieldsEvery) == 0) fields = writeFields(g, w);
+        mSnapshots.push_back({name.str(), w.time, P.size(), std::move(fields)});
         mLastSnapshotStep = w.step;
+    }
+
+    /// Each plugin's point fields under snapshots/N/fields/PLUGIN; its points and their
+    /// volumes once, under fields/PLUGIN.
+    std::vector<FieldInfo> writeFields(hid_t snapshot, const World& w)
+    {
+        std::vector<FieldInfo> out;
+        for (const auto& plugin : w.plugins) {
+            const auto f = plugin->pointFields();
+            if (!f || !f->points) continue;
+            std::string name(plugin->name());
+            std::replace(name.begin(), name.end(), ' ', '_');
+            if (!h5::exists(mFile, "fields")) h5::createGroup(mFile, "fields");
+            if (!h5::exists(h5::openGroup(mFile, "fields"), name)) {
+                auto fixed = h5::createGroup(h5::openGroup(mFile, "fields"), name);
+                h5::write(fixed, "points", *f->points);
+                if (f->pointVolume) h5::write(fixed, "point_volume", *f->pointVolume);
+            }
+            if (!h5::exists(snapshot, "fields")) h5::createGroup(snapshot, "fields");
+            auto g = h5::createGroup(h5::openGroup(snapshot, "fields"), name);
+            FieldInfo info{name, f->points->size(), {}, {}};
+            for (const auto& [key, values] : f->scalars)
+                if (values->size() == info.points) h5::write(g, key, *values), info.scalars.push_back(key);
+            for (const auto& [key, values] : f->vectors)
+                if (values->size() == info.points) h5::write(g, key, *values), info.vectors.push_back(key);
+            out.push_back(std::move(info));
+        }
+        return out;
     }
 
     static void writeContacts(hid_t g, const World& w)
@@ -284,13 +323,48 @@ private:
             attr("force", "Vector", " 3", "Float", 8);
             x << "   </Grid>\n";
         }
-        x << "  </Grid>\n </Domain>\n</Xdmf>\n";
+        x << "  </Grid>\n";
+        writeFieldsXdmf(x, h5name);
+        x << " </Domain>\n</Xdmf>\n";
+    }
+
+    /// One temporal collection per plugin with point fields: vertices at its points.
+    void writeFieldsXdmf(std::ostream& x, const std::string& h5name) const
+    {
+        std::set<std::string> plugins;
+        for (const auto& s : mSnapshots)
+            for (const auto& f : s.fields) plugins.insert(f.plugin);
+        for (const auto& plugin : plugins) {
+            x << "  <Grid Name=\"" << plugin << "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+            for (const auto& s : mSnapshots)
+                for (const auto& f : s.fields) {
+                    if (f.plugin != plugin) continue;
+                    const std::string at = h5name + ":/snapshots/" + s.group + "/fields/" + plugin + "/";
+                    x << "   <Grid Name=\"" << plugin << "_" << s.group << "\">\n    <Time Value=\""
+                      << std::setprecision(17) << s.time << "\"/>\n"
+                      << "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << f.points << "\"/>\n"
+                      << "    <Geometry GeometryType=\"XYZ\"><DataItem Dimensions=\"" << f.points
+                      << " 3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << h5name << ":/fields/" << plugin
+                      << "/points</DataItem></Geometry>\n";
+                    auto attr = [&](const std::string& name, bool vector) {
+                        x << "    <Attribute Name=\"" << name << "\" AttributeType=\"" << (vector ? "Vector" : "Scalar")
+                          << "\" Center=\"Node\"><DataItem Dimensions=\"" << f.points << (vector ? " 3" : "")
+                          << "\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">" << at << name
+                          << "</DataItem></Attribute>\n";
+                    };
+                    for (const auto& name : f.scalars) attr(name, false);
+                    for (const auto& name : f.vectors) attr(name, true);
+                    x << "   </Grid>\n";
+                }
+            x << "  </Grid>\n";
+        }
     }
 
     std::filesystem::path mPath;
     std::string mSceneText;
     double mSnapshotInterval, mSeriesInterval;
     bool mContacts;
+    std::int64_t mFieldsEvery;
     std::uint64_t mSnapshotEvery = 1, mSeriesEvery = 1, mLastSnapshotStep = 0;
     h5::Handle mFile;
     std::vector<Sample> mSeries;
@@ -321,11 +395,15 @@ void registerHdf5Output(Registry& r)
                       std::string{}),
           realParam("snapshot_interval", "s", "simulated time between snapshots", 0.05, 0.0, 1e30, true),
           realParam("timeseries_interval", "s", "simulated time between time-series samples", 1e-3, 0.0, 1e30, true),
-          boolParam("contacts", "write the contact lists with each snapshot", true)},
+          boolParam("contacts", "write the contact lists with each snapshot", true),
+          intParam("fields_every",
+                   "write the plugins' point fields (the fluid's cells) with every n-th snapshot; 0: never", 1, 0,
+                   1e9)},
          [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
              checkWritable(ctx.outputPath, "file");
              return std::make_unique<Hdf5Output>(ctx.outputPath, ctx.sceneText, p.real("snapshot_interval"),
-                                                 p.real("timeseries_interval"), p.flag("contacts"));
+                                                 p.real("timeseries_interval"), p.flag("contacts"),
+                                                 p.integer("fields_every"));
          }});
 }
 

@@ -2,12 +2,15 @@
 // terminal velocity (verification.md §2.1), a fluidized bed whose pressure drop carries its
 // buoyant weight (§2.2), and the momentum exchange cancelling to round-off.
 #include "fluid_cases.hpp"
+#include "pellet/plugins/h5.hpp"
 #include "scene.hpp"
 #include "session.hpp"
+#include "support.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -198,4 +201,80 @@ TEST(FluidCoupling, AxialModelBedCarriesTheBuoyantWeight)
     EXPECT_NEAR(r.pressureRatio, 1.0, 0.02);
     EXPECT_LT(r.maxExchangeMismatch, 1e-12);
     EXPECT_LT(r.maxContinuityResidual, 0.01);
+}
+
+// The output carries the fluid's cells: their centres and open volumes once, the fields with
+// each snapshot, and the void fraction integrates back to the particles' volume (docs/output.md).
+TEST(FluidCoupling, OutputHoldsTheCellFieldsAndTheSolidVolume)
+{
+    test::TempDir dir("fluid-output");
+    const std::string text = std::string(kMaterials) + R"(
+[scene]
+name = "fields"
+[[insert]]
+type = "random"
+count = 30
+material = "glass"
+region = "cylinder"
+center = [0, 0, 0]
+radius = 0.0127
+z_min = 0.0
+z_max = 0.05
+distribution = "discrete"
+diameters = [5.88e-3]
+fractions = [1.0]
+[[wall]]
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "glass"
+[[wall]]
+type = "cylinder"
+axis_point = [0, 0, 0]
+axis = [0, 0, 1]
+radius = 0.0127
+material = "glass"
+[fluid]
+model = "plug"
+region = "cylinder"
+radius = 0.0127
+bottom = 0.0
+top = 0.1
+cell_size = 2.94e-3
+inlet_velocity = 0.05
+ramp_time = 0.0
+[output]
+snapshot_interval = 0.02
+fields_every = 2
+[[stage]]
+duration = 0.05
+)";
+    const auto scene = dir.path / "fields.toml";
+    std::ofstream(scene) << text;
+    RunOptions opt;
+    opt.outputPath = dir.path / "fields.h5";
+    Session run = runScene(scene, opt);
+    ASSERT_EQ(run.outcome.status, RunStatus::Completed);
+    const World& w = *run.scene.world;
+
+    auto f = h5::openFile(opt.outputPath->string());
+    auto fixed = h5::openGroup(h5::openGroup(f, "fields"), "fluid");
+    const auto volume = h5::read<double>(fixed, "point_volume");
+    EXPECT_EQ(h5::readVec3(fixed, "points").size(), volume.size());
+    auto snapshots = h5::openGroup(f, "snapshots");
+    // Snapshots at 0, 0.02, 0.04 and the end: fields with the first and the third.
+    EXPECT_TRUE(h5::exists(h5::openGroup(snapshots, "000000"), "fields"));
+    EXPECT_FALSE(h5::exists(h5::openGroup(snapshots, "000001"), "fields"));
+    auto fields = h5::openGroup(h5::openGroup(h5::openGroup(snapshots, "000002"), "fields"), "fluid");
+    const auto eps = h5::read<double>(fields, "void_fraction");
+    ASSERT_EQ(eps.size(), volume.size());
+    EXPECT_EQ(h5::readVec3(fields, "velocity").size(), volume.size());
+    double solid = 0.0, particles = 0.0;
+    for (std::size_t c = 0; c < eps.size(); ++c) solid += (1.0 - eps[c]) * volume[c];
+    for (double r : w.particles.radius) particles += 4.0 / 3.0 * pi * r * r * r;
+    EXPECT_NEAR(solid, particles, 1e-12 * particles)
+        << "every particle is inside the fluid region: all its volume is on the cells";
+    std::ifstream xdmf(opt.outputPath->string() + ".xdmf");
+    const std::string sidecar((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
+    EXPECT_NE(sidecar.find("fields/fluid/void_fraction"), std::string::npos);
 }

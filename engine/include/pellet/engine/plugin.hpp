@@ -5,9 +5,14 @@
 /// step, for example an output every so many steps or a fluid solve every k steps. The engine
 /// calls only the plugins the scene created, in the order the scene created them.
 
+#include "pellet/engine/vec3.hpp"
+
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 namespace pellet {
 
@@ -27,6 +32,16 @@ struct StepFailure : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// Fields a plugin shows in the output, on points of its own (the fluid's cell centres, say):
+/// views valid until its next step. The output writes them with the snapshots without
+/// knowing what they mean.
+struct PointFields {
+    const std::vector<Vec3>* points = nullptr;        ///< fixed for the run [m]
+    const std::vector<double>* pointVolume = nullptr; ///< volume each point stands for [m^3], fixed
+    std::vector<std::pair<std::string, const std::vector<double>*>> scalars;
+    std::vector<std::pair<std::string, const std::vector<Vec3>*>> vectors;
+};
+
 class Plugin {
 public:
     virtual ~Plugin() = default;
@@ -44,6 +59,8 @@ public:
     virtual void afterStep(World& /*world*/) {}
     /// Once, at the end of the run (also after a failure, with the status).
     virtual void finish(World& /*world*/, RunStatus /*status*/) {}
+    /// Point fields for the output's snapshots, if the plugin has any.
+    virtual std::optional<PointFields> pointFields() const { return std::nullopt; }
 };
 
 } // namespace pellet
