@@ -85,6 +85,9 @@ public:
         f.points = &mCellCenters;
         f.pointVolume = &mCellVolumes;
         f.scalars = {{"void_fraction", &mEpsCurrent}};
+        if (!mFields.turbulentKineticEnergy.empty())
+            f.scalars.insert(f.scalars.end(), {{"turbulent_kinetic_energy", &mFields.turbulentKineticEnergy},
+                                               {"dissipation_rate", &mFields.dissipationRate}});
         f.vectors = {{"velocity", &mFields.velocity},
                      {"pressure_gradient", &mFields.pressureGradient},
                      {"viscous_stress", &mFields.viscousStress}};
@@ -411,7 +414,18 @@ std::vector<ParamSpec> volumeAveragedParams()
         realParam("grad_div", "m^2/s",
                   "grad-div stabilisation gamma grad(div(eps u) + d eps/dt) in the predictor (implicit); 0: off; "
                   "docs/fluid.md, \"volume_averaged\"",
-                  0.0, 0.0, 1e3)};
+                  0.0, 0.0, 1e3),
+        stringParam("turbulence", "\"laminar\" or the \"k_epsilon\" eddy viscosity (docs/fluid.md, \"Turbulence\")",
+                    "laminar", {"laminar", "k_epsilon"}),
+        realParam("turbulence_intensity", "-", "k_epsilon: inflow intensity I, k_in = 1.5 (I U)^2", 0.05, 0.0, 1.0),
+        optional(realParam("turbulence_length", "m",
+                           "k_epsilon: inflow length scale l, e_in = C_mu^(3/4) k_in^(3/2) / l; default 0.07 D_h",
+                           std::nullopt, 0.0, 1e3, true)),
+        optional(realParam("initial_k", "m^2/s^2", "k_epsilon: initial k everywhere; default the inflow's",
+                           std::nullopt, 0.0, 1e6)),
+        optional(realParam("initial_epsilon", "m^2/s^3",
+                           "k_epsilon: initial dissipation rate everywhere; default the inflow's", std::nullopt, 0.0,
+                           1e9, true))};
 }
 
 std::vector<ParamSpec> axialParams()
@@ -520,6 +534,11 @@ void registerFluidPlugins(Registry& r)
                    s.voidFractionRate = p.flag("void_fraction_rate");
                    s.order = int(p.integer("order"));
                    s.gradDiv = p.real("grad_div");
+                   s.kEpsilon = p.string("turbulence") == "k_epsilon";
+                   s.inletIntensity = p.real("turbulence_intensity");
+                   if (p.given("turbulence_length")) s.inletLength = p.real("turbulence_length");
+                   if (p.given("initial_k")) s.initialK = p.real("initial_k");
+                   if (p.given("initial_epsilon")) s.initialEpsilon = p.real("initial_epsilon");
                    return makeCoupling(p, ctx, makeVolumeAveragedModel(s));
                }});
     auto axial = couplingParams();

@@ -24,9 +24,10 @@ struct FluidProperties {
 
 /// Per-cell fields the particles see.
 struct CellFields {
-    std::vector<Vec3> velocity;         ///< interstitial fluid velocity [m/s]
-    std::vector<Vec3> pressureGradient; ///< grad p, hydrostatic part included [Pa/m]
-    std::vector<Vec3> viscousStress;    ///< div tau, the deviatoric stress divergence [N/m^3]
+    std::vector<Vec3> velocity;                                  ///< interstitial fluid velocity [m/s]
+    std::vector<Vec3> pressureGradient;                          ///< grad p, hydrostatic part included [Pa/m]
+    std::vector<Vec3> viscousStress;                             ///< div tau, the deviatoric stress divergence [N/m^3]
+    std::vector<double> turbulentKineticEnergy, dissipationRate; ///< k, e with k-epsilon (else empty)
 };
 
 /// What the coupling hands a model each fluid step.
@@ -88,11 +89,15 @@ std::unique_ptr<FluidModel> makeAxialModel(const AxialSettings& settings);
 /// with a Rhie-Chow correction.
 struct VolumeAveragedSettings {
     double relativeTolerance = 1e-4;
-    double absoluteTolerance = 1e-6; ///< [m/s]
-    double pressureTolerance = 1e-9; ///< PCG residual relative to the right-hand side
-    bool voidFractionRate = true;    ///< keep d eps/dt in the continuity equation
-    int order = 3;                   ///< of the ARK method (2 to 5)
-    double gradDiv = 0.0;            ///< grad-div coefficient gamma [m^2/s]; 0: off
+    double absoluteTolerance = 1e-6;               ///< [m/s]
+    double pressureTolerance = 1e-9;               ///< PCG residual relative to the right-hand side
+    bool voidFractionRate = true;                  ///< keep d eps/dt in the continuity equation
+    int order = 3;                                 ///< of the ARK method (2 to 5)
+    double gradDiv = 0.0;                          ///< grad-div coefficient gamma [m^2/s]; 0: off
+    bool kEpsilon = false;                         ///< the k-epsilon eddy viscosity (else laminar)
+    double inletIntensity = 0.05;                  ///< k-epsilon: turbulence intensity of the inflow
+    double inletLength = 0.0;                      ///< k-epsilon: its length scale [m]; 0: 0.07 D_h
+    double initialK = -1.0, initialEpsilon = -1.0; ///< k-epsilon: initial fields; < 0: the inflow's
 };
 std::unique_ptr<FluidModel> makeVolumeAveragedModel(const VolumeAveragedSettings& settings);
 

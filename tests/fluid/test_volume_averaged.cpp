@@ -116,3 +116,58 @@ TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
     EXPECT_NEAR(w.probes.at("fluid/pressure_drop"), hagenPoiseuille, 0.005 * hagenPoiseuille);
     EXPECT_LT(w.probes.at("fluid/continuity_residual"), 1e-8);
 }
+
+// k-epsilon without mean flow: k' = -e, e' = -C2 e^2/k, so k = k0 (1 + t/T)^-n with
+// n = 1/(C2 - 1) and T = n k0/e0 (decaying homogeneous turbulence, Launder & Spalding 1974's
+// constant C2 = 1.92 sets the decay exponent). Checked in the box's centre, far from its walls.
+TEST(KEpsilon, HomogeneousTurbulenceDecaysAsTheModelPredicts)
+{
+    const char* text = R"(
+[[material]]
+name = "glass"
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+density = 2330
+[[insert]]
+type = "particle"
+material = "glass"
+position = [0.0, 0.0, 0.099]
+radius = 0.2e-3
+fixed = true
+[fluid]
+model = "volume_averaged"
+region = "box"
+box_min = [-0.05, -0.05, 0.0]
+box_max = [0.05, 0.05, 0.1]
+cell_size = 0.01
+inlet_velocity = 0.0
+forces = []
+turbulence = "k_epsilon"
+initial_k = 1e-3
+initial_epsilon = 1e-3
+coupling_interval = 5
+[time]
+dt = 1e-3
+accept_large_dt = true
+[[stage]]
+duration = 1.0
+)";
+    Scene s = loadSceneText(text, "decay.toml", builtinRegistry());
+    prepareScene(s, false);
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    const auto fields = w.plugins.back()->pointFields();
+    ASSERT_TRUE(fields);
+    const std::vector<double>* k = nullptr;
+    for (const auto& [name, values] : fields->scalars)
+        if (name == "turbulent_kinetic_energy") k = values;
+    ASSERT_NE(k, nullptr);
+    std::size_t centre = 0;
+    for (std::size_t c = 0; c < fields->points->size(); ++c)
+        if (norm((*fields->points)[c] - Vec3{0.0, 0.0, 0.05}) < norm((*fields->points)[centre] - Vec3{0.0, 0.0, 0.05}))
+            centre = c;
+    const double n = 1.0 / (1.92 - 1.0), T = n * 1e-3 / 1e-3;
+    const double expected = 1e-3 * std::pow(1.0 + w.time / T, -n);
+    EXPECT_NEAR((*k)[centre], expected, 0.02 * expected) << "k at t = " << w.time << " s";
+    std::cout << "k(1 s) = " << (*k)[centre] << " (model: " << expected << ")\n";
+}

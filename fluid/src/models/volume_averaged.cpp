@@ -9,6 +9,7 @@
 // gradient, and p += phi. Inlet: uniform superficial velocity; outlet: p = 0; walls: no slip.
 #include "../model.hpp"
 #include "../pressure.hpp"
+#include "k_epsilon.hpp"
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
@@ -18,6 +19,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -82,7 +84,21 @@ public:
         check(ARKStepSetOrder(mArk, mSettings.order), "ARKStepSetOrder");
         mPressure = std::make_unique<PressureEquation>(grid);
         mPressure->assemble(mEps);
+        if (mSettings.kEpsilon) {
+            KEpsilonSettings k;
+            k.inletIntensity = mSettings.inletIntensity, k.inletLength = mSettings.inletLength;
+            k.initialK = mSettings.initialK, k.initialEpsilon = mSettings.initialEpsilon;
+            mTurbulence = std::make_unique<KEpsilon>(grid, k, hydraulicDiameter(grid.region()));
+            mTurbulence->initialize(fluid, t);
+        }
         updateFields(fields);
+    }
+
+    static double hydraulicDiameter(const Region& r)
+    {
+        if (r.shape == Region::Shape::Cylinder) return 2.0 * r.radius;
+        const double a = r.boxMax.x - r.boxMin.x, b = r.boxMax.y - r.boxMin.y;
+        return 2.0 * a * b / (a + b);
     }
 
     ModelReport advance(const Grid& grid, const FluidProperties& fluid, double t, double dt, const ExchangeState& ex,
@@ -122,6 +138,7 @@ public:
         t0 = Clock::now();
         report.iterations = project(t + dt, dt, epsOld);
         report.pressureSeconds = since(t0);
+        if (mTurbulence) mTurbulence->advance(fluid, t, dt, mU, mFlux, mEps, epsOld);
         report.continuityResidual = continuityResidual(t + dt, dt, epsOld);
         report.superficialVelocity = fluid.superficialVelocity(t + dt);
         report.pressureDrop = pressureDrop();
@@ -160,6 +177,21 @@ private:
         const double* y = N_VGetArrayPointer(mY);
         for (std::size_t c = 0; c < mGrid->size(); ++c)
             for (int d = 0; d < 3; ++d) mU[c][d] = y[3 * c + std::size_t(d)] / mEps[c];
+    }
+
+    // --- viscosity: molecular, plus the eddy viscosity with k-epsilon ------------------
+    double cellViscosity(std::size_t c, double nu) const
+    {
+        return mTurbulence ? nu + mTurbulence->eddyViscosity()[c] : nu;
+    }
+    double faceViscosity(std::size_t c, std::size_t m, double nu) const
+    {
+        return mTurbulence ? nu + 0.5 * (mTurbulence->eddyViscosity()[c] + mTurbulence->eddyViscosity()[m]) : nu;
+    }
+    /// Kinematic wall conductance [m/s]: nu / distance, or the wall function's.
+    double wallConductance(std::size_t c, double nu) const
+    {
+        return mTurbulence ? mTurbulence->wallConductance()[c] : nu / mGrid->wallDistance(c);
     }
 
     // --- momentum: explicit part (advection, pressure, gravity, exchanged drag) ---------
@@ -259,15 +291,16 @@ private:
                 const double open = nb >= 0 ? g.faceFraction(c, f) : 0.0;
                 if (nb >= 0) {
                     const double e = withEps ? 0.5 * (mEps[c] + mEps[std::size_t(nb)]) : 1.0;
-                    sum += (nu * e * open * area() / h) * (u(std::size_t(nb)) - uc);
+                    sum += (faceViscosity(c, std::size_t(nb), nu) * e * open * area() / h) * (u(std::size_t(nb)) - uc);
                 }
                 if (f == 4 && bottom(c)) { // the inlet
                     const double ec = withEps ? mEps[c] : 1.0;
-                    sum += (nu * ec * section(c) * area() / (0.5 * h)) * (inflowVelocity(c, t) - uc);
+                    sum += (cellViscosity(c, nu) * ec * section(c) * area() / (0.5 * h)) * (inflowVelocity(c, t) - uc);
                 }
             }
-            // No slip on the lateral wall: its area in the cell, at its distance from the centre.
-            if (g.wallArea(c) > 0.0) sum -= (nu * (withEps ? mEps[c] : 1.0) * g.wallArea(c) / g.wallDistance(c)) * uc;
+            // No slip on the lateral wall: its area in the cell, at its distance from the centre
+            // (or through the wall function's u_tau^2/|u| with k-epsilon).
+            if (g.wallArea(c) > 0.0) sum -= (wallConductance(c, nu) * (withEps ? mEps[c] : 1.0) * g.wallArea(c)) * uc;
             for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = sum[d] / g.openVolume(c);
         }
     }
@@ -285,9 +318,10 @@ private:
             double k = 0.0;
             for (int f = 0; f < 6; ++f)
                 if (const auto nb = g.neighbors(c)[std::size_t(f)]; nb >= 0)
-                    k += nu * 0.5 * (m.mEps[c] + m.mEps[std::size_t(nb)]) * g.faceFraction(c, f) * m.area() / h;
-            if (m.bottom(c)) k += nu * m.mEps[c] * m.section(c) * m.area() / (0.5 * h);
-            if (g.wallArea(c) > 0.0) k += nu * m.mEps[c] * g.wallArea(c) / g.wallDistance(c);
+                    k += m.faceViscosity(c, std::size_t(nb), nu) * 0.5 * (m.mEps[c] + m.mEps[std::size_t(nb)]) *
+                         g.faceFraction(c, f) * m.area() / h;
+            if (m.bottom(c)) k += m.cellViscosity(c, nu) * m.mEps[c] * m.section(c) * m.area() / (0.5 * h);
+            if (g.wallArea(c) > 0.0) k += m.wallConductance(c, nu) * m.mEps[c] * g.wallArea(c);
             m.mViscousDiag[c] = -k / (g.openVolume(c) * m.mEps[c]);
         }
         *jcur = SUNTRUE;
@@ -419,6 +453,10 @@ private:
         for (std::size_t c = 0; c < n; ++c)
             for (int d = 0; d < 3; ++d) y[3 * c + std::size_t(d)] = mEps[c] * mU[c][d];
         viscousPart(mTime, y.data(), lap.data(), false);
+        if (mTurbulence) {
+            fields.turbulentKineticEnergy = mTurbulence->k();
+            fields.dissipationRate = mTurbulence->epsilon();
+        }
         fields.viscousStress.resize(n);
         for (std::size_t c = 0; c < n; ++c)
             fields.viscousStress[c] = mFluid.density * Vec3{lap[3 * c], lap[3 * c + 1], lap[3 * c + 2]};
@@ -430,6 +468,7 @@ private:
     SUNLinearSolver mGmres = nullptr;
     N_Vector mY = nullptr;
     std::unique_ptr<PressureEquation> mPressure;
+    std::unique_ptr<KEpsilon> mTurbulence; ///< null when laminar
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
     double mTime = 0.0, mLastStep = 0.0;
