@@ -183,6 +183,26 @@ inline Vec3 ratio(const Vec3& a, const Vec3& b) { return {ratio(a.x, b.x), ratio
 inline double largest(double a) { return std::abs(a); }
 inline double largest(const Vec3& a) { return std::max({std::abs(a.x), std::abs(a.y), std::abs(a.z)}); }
 
+/// Four running sums and maxima: one would chain every addition's latency through the loop.
+template <class T> struct Partials {
+    std::array<T, 4> s{};
+    std::array<double, 4> m{};
+    void add(std::size_t j, const T& v, double top)
+    {
+        s[j] += v;
+        m[j] = std::max(m[j], top);
+    }
+    T sum() const { return (s[0] + s[1]) + (s[2] + s[3]); }
+    double max() const { return std::max(std::max(m[0], m[1]), std::max(m[2], m[3])); }
+};
+/// f(c, j) for c < n, j = c mod 4, unrolled by four.
+template <class F> void blocked(std::size_t n, F&& f)
+{
+    std::size_t c = 0;
+    for (; c + 4 <= n; c += 4) f(c, 0), f(c + 1, 1), f(c + 2, 2), f(c + 3, 3);
+    for (std::size_t j = 0; c < n; ++c, ++j) f(c, j);
+}
+
 } // namespace
 
 /// Implicit diffusion of an amount per cell (volume or momentum): filterSteps backward-Euler
@@ -198,12 +218,33 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     // The window of layers: cells are stored layer by layer, so it is an index range.
     const auto [l0, l1] = window();
     const std::size_t c0 = std::size_t(l0) * g.cellsPerLayer(), n = std::size_t(l1 - l0 + 1) * g.cellsPerLayer();
-    const FilterMatrix& A = filterMatrix(c0, n);
-    auto apply = [&](const std::vector<T>& x, std::size_t c) {
-        T s = A.diag[c] * x[c];
-        for (std::size_t f = 0; f < 6; ++f) s -= A.value[c][f] * x[A.column[c][f]];
-        return s;
+    const SectionStencil& S = sectionStencil();
+    const std::size_t P = g.cellsPerLayer(), L = std::size_t(l1 - l0 + 1);
+    // The diagonal (and its inverse) of a layer: interior, at one end of the window, or alone.
+    auto layerKind = [&](std::size_t l) { return L == 1 ? 2 : (l == 0 || l + 1 == L ? 1 : 0); };
+    auto apply = [&](const std::vector<T>& x, std::vector<T>& y) {
+        for (std::size_t l = 0; l < L; ++l) {
+            const T* xl = x.data() + l * P;
+            T* yl = y.data() + l * P;
+            const double* d = S.diag[std::size_t(layerKind(l))].data();
+            for (std::size_t c = 0; c < P; ++c) {
+                T v = d[c] * xl[c];
+                for (std::size_t q = 0; q < 4; ++q) v -= S.weight[c][q] * xl[S.lateral[c][q]];
+                yl[c] = v;
+            }
+            if (l > 0)
+                for (std::size_t c = 0; c < P; ++c) yl[c] -= S.vertical[c] * xl[c - P];
+            if (l + 1 < L)
+                for (std::size_t c = 0; c < P; ++c) yl[c] -= S.vertical[c] * xl[c + P];
+        }
     };
+    // The Jacobi preconditioner over the window (kept while the window stays).
+    if (mInverseDiagFirst != c0 || mInverseDiag.size() != n) {
+        mInverseDiag.resize(n);
+        for (std::size_t c = 0; c < n; ++c) mInverseDiag[c] = S.inverseDiag[std::size_t(layerKind(c / P))][c % P];
+        mInverseDiagFirst = c0;
+    }
+    const std::vector<double>& inverse = mInverseDiag;
 
     auto& [conc, r, z, p, ap, rhs] = buffers<T>();
     for (auto* v : {&conc, &r, &z, &p, &ap, &rhs}) v->resize(n);
@@ -223,32 +264,31 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
         }
         auto& last = guess.steps[std::size_t(step)];
         if (warmStart) conc = last;
-        T rz{};
-        double rmax = 0.0;
-        for (std::size_t c = 0; c < n; ++c) {
-            r[c] = rhs[c] - apply(conc, c);
-            z[c] = A.inverseDiag[c] * r[c];
+        apply(conc, ap);
+        Partials<T> start;
+        blocked(n, [&](std::size_t c, std::size_t j) {
+            r[c] = rhs[c] - ap[c];
+            z[c] = inverse[c] * r[c];
             p[c] = z[c];
-            rz += mul(r[c], z[c]);
-            rmax = std::max(rmax, largest(r[c]));
-        }
+            start.add(j, mul(r[c], z[c]), largest(r[c]));
+        });
+        T rz = start.sum();
+        double rmax = start.max();
         const double tol = mSettings.filterTolerance * bmax;
         for (int it = 0; it < 1000 && rmax > tol; ++it) {
-            T pAp{};
-            for (std::size_t c = 0; c < n; ++c) {
-                ap[c] = apply(p, c);
-                pAp += mul(p[c], ap[c]);
-            }
-            const T alpha = ratio(rz, pAp);
-            T rzNew{};
-            rmax = 0.0;
-            for (std::size_t c = 0; c < n; ++c) {
+            apply(p, ap);
+            Partials<T> dot;
+            blocked(n, [&](std::size_t c, std::size_t j) { dot.add(j, mul(p[c], ap[c]), 0.0); });
+            const T alpha = ratio(rz, dot.sum());
+            Partials<T> update;
+            blocked(n, [&](std::size_t c, std::size_t j) {
                 conc[c] += mul(alpha, p[c]);
                 r[c] -= mul(alpha, ap[c]);
-                z[c] = A.inverseDiag[c] * r[c];
-                rzNew += mul(r[c], z[c]);
-                rmax = std::max(rmax, largest(r[c]));
-            }
+                z[c] = inverse[c] * r[c];
+                update.add(j, mul(r[c], z[c]), largest(r[c]));
+            });
+            const T rzNew = update.sum();
+            rmax = update.max();
             const T beta = ratio(rzNew, rz);
             rz = rzNew;
             for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + mul(beta, p[c]);
@@ -266,35 +306,39 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     for (std::size_t c = 0; c < n; ++c) amount[c0 + c] = g.openVolume(c0 + c) * (conc[c] + shift);
 }
 
-/// The filter's matrix V + kappa L over a window, kept while the window stays (it moves only
-/// when the bed's extent crosses a layer). A missing neighbour (a wall, the window's ends)
-/// points at the cell itself with a zero coefficient, so every row has six terms.
-const VoidFraction::FilterMatrix& VoidFraction::filterMatrix(std::size_t c0, std::size_t n)
+/// The filter's matrix V + kappa L, from one layer's cross-section: the region is prismatic,
+/// so every layer has the same coefficients; only the window's end layers miss a vertical
+/// neighbour. A missing lateral neighbour (the wall) points at the cell itself with weight 0.
+const VoidFraction::SectionStencil& VoidFraction::sectionStencil()
 {
-    FilterMatrix& A = mMatrix;
-    if (A.first == c0 && A.diag.size() == n) return A;
+    SectionStencil& S = mStencil;
     const Grid& g = mGrid;
+    const std::size_t P = g.cellsPerLayer();
+    if (S.vertical.size() == P) return S;
     const double h = g.cellSize();
     const double kappa = mSettings.filterLength * mSettings.filterLength / (4.0 * mSettings.filterSteps); // D dT
-    A.first = c0;
-    A.diag.assign(n, 0.0);
-    A.inverseDiag.assign(n, 0.0);
-    A.column.assign(n, {});
-    A.value.assign(n, {});
-    for (std::size_t c = 0; c < n; ++c) {
-        double d = g.openVolume(c0 + c);
-        for (int f = 0; f < 6; ++f) {
-            const std::int64_t nb = g.neighbors(c0 + c)[std::size_t(f)] - std::int64_t(c0);
-            const bool inside = nb >= 0 && nb < std::int64_t(n);
-            const double a = inside ? kappa * g.faceFraction(c0 + c, f) * h : 0.0; // kappa A_f / h
-            d += a;
-            A.column[c][std::size_t(f)] = inside ? std::uint32_t(nb) : std::uint32_t(c);
-            A.value[c][std::size_t(f)] = a;
+    S.lateral.assign(P, {});
+    S.weight.assign(P, {});
+    S.vertical.assign(P, 0.0);
+    for (auto& d : S.diag) d.assign(P, 0.0);
+    for (auto& d : S.inverseDiag) d.assign(P, 0.0);
+    for (std::size_t c = 0; c < P; ++c) { // the first layer's cells stand for all
+        double lateral = 0.0;
+        for (std::size_t f = 0; f < 4; ++f) {
+            const std::int32_t nb = g.neighbors(c)[f];
+            const double a = nb >= 0 ? kappa * g.faceFraction(c, int(f)) * h : 0.0; // kappa A_f / h
+            S.lateral[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+            S.weight[c][f] = a;
+            lateral += a;
         }
-        A.diag[c] = d;
-        A.inverseDiag[c] = 1.0 / d;
+        S.vertical[c] = kappa * g.openFraction()[c] * h; // the axial faces' open fraction is the cell's
+        const double base = g.openVolume(c) + lateral;
+        S.diag[0][c] = base + 2.0 * S.vertical[c];
+        S.diag[1][c] = base + S.vertical[c];
+        S.diag[2][c] = base;
+        for (std::size_t k = 0; k < 3; ++k) S.inverseDiag[k][c] = 1.0 / S.diag[k][c];
     }
-    return A;
+    return S;
 }
 
 VoidFraction::Window VoidFraction::window() const

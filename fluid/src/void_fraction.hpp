@@ -99,14 +99,16 @@ private:
     };
     WarmStart<double> mWarmVolume;
     WarmStart<Vec3> mWarmMomentum, mWarmField;
-    struct FilterMatrix {
-        std::size_t first = 0; ///< the window's first cell
-        std::vector<double> diag, inverseDiag;
-        std::vector<std::array<std::uint32_t, 6>> column;
-        std::vector<std::array<double, 6>> value;
+    struct SectionStencil {
+        std::vector<std::array<std::uint32_t, 4>> lateral; ///< -x, +x, -y, +y within the layer
+        std::vector<std::array<double, 4>> weight;
+        std::vector<double> vertical;                         ///< to the layers below and above
+        std::array<std::vector<double>, 3> diag, inverseDiag; ///< interior, end, lone layer
     };
-    const FilterMatrix& filterMatrix(std::size_t firstCell, std::size_t count);
-    FilterMatrix mMatrix;
+    const SectionStencil& sectionStencil();
+    SectionStencil mStencil;
+    std::vector<double> mInverseDiag; ///< the preconditioner over the window starting at cell mInverseDiagFirst
+    std::size_t mInverseDiagFirst = 0;
     // The conjugate-gradient vectors, kept to spare the allocations.
     template <class T> struct Buffers {
         std::vector<T> conc, r, z, p, ap, rhs;
