@@ -14,6 +14,7 @@ add_library(pellet_fluid STATIC
   src/models/plug.cpp
   src/models/volume_averaged.cpp
   src/models/k_epsilon.cpp
+  src/fast_reductions.cpp
   src/pressure.cpp
   src/void_fraction.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)

@@ -83,14 +83,34 @@ int main(int argc, char** argv)
         v.couplingInterval = k;
         variants.push_back(v);
     }
+    // The other models at the reference and at the extremes that stress a field solve most.
+    for (const char* model : {"axial", "volume_averaged"}) {
+        BedVariant v;
+        v.model = model;
+        v.label = std::string(model) + ", reference";
+        variants.push_back(v);
+        if (v.model == "volume_averaged") continue; // about 50x slower than real time: one row
+        for (const double ratioCell : {0.5, 2.0}) {
+            BedVariant c = v;
+            c.label = std::string(model) + ", cell/particle " + std::to_string(ratioCell).substr(0, 3);
+            c.cellSize = ratioCell * 5.88e-3;
+            variants.push_back(c);
+        }
+        BedVariant fast = v, light = v, coarse = v;
+        fast.label = std::string(model) + ", U = 0.6 m/s", fast.inletVelocity = 0.6;
+        light.label = std::string(model) + ", particle density 1050", light.particleDensity = 1050;
+        coarse.label = std::string(model) + ", coupling interval 200", coarse.couplingInterval = 200;
+        variants.insert(variants.end(), {fast, light, coarse});
+    }
     for (const auto& v : variants) {
         const BedResult r = runBed(v);
         md << row(v, r) << "\n";
         std::cerr << v.label << ": " << (r.completed ? "ok" : r.failure) << "\n";
     }
-    md << "\nThe reference is U = 0.132 m/s, cells of d/2, density 2330 kg/m^3, 50 DEM steps per fluid\n"
-       << "step. 'at the outlet': particles within a diameter of the outlet screen (z = 0.45 m) at the\n"
-       << "end, i.e. entrained. W' is the buoyant weight for the run's density.\n";
+    md << "\nThe reference is the plug model, U = 0.132 m/s, cells of d/2, density 2330 kg/m^3, 50 DEM\n"
+       << "steps per fluid step. 'at the outlet': particles within a diameter of the outlet screen\n"
+       << "(z = 0.45 m) at the end, i.e. entrained. W' is the buoyant weight for the run's density; the\n"
+       << "axial model's dp also carries its wall friction.\n";
 
     // 3. The drag laws' expansion, against the homogeneous equilibrium of verification.md §2.5.
     md << "\n## Bed expansion of each drag law (U = 0.132 m/s, 3 d filter)\n\n"

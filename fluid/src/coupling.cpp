@@ -225,6 +225,8 @@ public:
         (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
         const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval, exchange, mFields);
         mSeconds.model += since(t0);
+        mSeconds.predictor += report.predictorSeconds;
+        mSeconds.pressure += report.pressureSeconds;
         if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
             for (std::size_t c = 0; c < mGrid->size(); ++c)
                 if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))

@@ -1,5 +1,7 @@
 #include "pressure.hpp"
 
+#include "fast_reductions.hpp"
+
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_pcg.h>
@@ -31,6 +33,8 @@ PressureEquation::PressureEquation(const Grid& grid) : mGrid(grid), mSun(new Sun
     check(SUNContext_Create(nullptr, &mSun->ctx), "context");
     mSun->phi = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
     mSun->rhs = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
+    useFastReductions(mSun->phi); // before PCG clones its work vectors from it
+    useFastReductions(mSun->rhs);
     mSun->pcg = SUNLinSol_PCG(mSun->phi, SUN_PREC_LEFT, 2000, mSun->ctx);
     check(SUNLinSolSetATimes(mSun->pcg, this, [](void* s, N_Vector v, N_Vector z) { return times(s, v, z); }),
           "PCG ATimes");

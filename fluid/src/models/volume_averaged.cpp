@@ -7,6 +7,7 @@
 //   sum_f (a_f h eps_f) (phi_n - phi_c) = (rho/dt) [sum_f F*_f + V_c (eps' - eps)/dt]
 // with SUNDIALS PCG, corrects the face fluxes exactly and the cell velocities with the cell
 // gradient, and p += phi. Inlet: uniform superficial velocity; outlet: p = 0; walls: no slip.
+#include "../fast_reductions.hpp"
 #include "../model.hpp"
 #include "../pressure.hpp"
 #include "k_epsilon.hpp"
@@ -68,11 +69,13 @@ public:
         setInitialFluxes(t);
         mY = N_VNew_Serial(sunindextype(3 * n), mCtx);
         packState();
+        // Before ARKStep and GMRES clone their vectors from mY, so that theirs have them too.
+        check(N_VEnableFusedOps_Serial(mY, SUNTRUE), "fused vector operations");
+        useFastReductions(mY);
         mArk = ARKStepCreate(explicitRhs, implicitRhs, t, mY, mCtx);
         if (!mArk) throw std::runtime_error("volume_averaged: ARKStepCreate failed");
         check(ARKStepSetUserData(mArk, this), "ARKStepSetUserData");
         check(ARKStepSStolerances(mArk, mSettings.relativeTolerance, mSettings.absoluteTolerance), "tolerances");
-        check(N_VEnableFusedOps_Serial(mY, SUNTRUE), "fused vector operations");
         mGmres = SUNLinSol_SPGMR(mY, SUN_PREC_LEFT, 10, mCtx);
         // Classical Gram-Schmidt: one fused multi-dot per Krylov vector (the modified one's
         // separate dot products took 40 % of the predictor).
@@ -115,6 +118,7 @@ public:
         for (std::size_t c = 0; c < n; ++c) mDrag[c] = (*ex.dragOnParticles)[c];
         mTime = t;
         mPressure->assemble(mEps); // eps changed
+        rebuildViscous();
 
         auto t0 = Clock::now();
         packState();
@@ -233,7 +237,7 @@ private:
     static int implicitRhs(sunrealtype t, N_Vector yv, N_Vector dv, void* self)
     {
         auto& m = *static_cast<VolumeAveraged*>(self);
-        m.viscousPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), true);
+        m.viscousPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), m.mViscousEps);
         if (m.mSettings.gradDiv > 0.0) m.addGradDiv(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv));
         return 0;
     }
@@ -277,31 +281,67 @@ private:
                 if (count) dy[3 * c + std::size_t(d)] += gamma * sum / count;
             }
     }
-    /// d(eps u)/dt from div(eps nu grad u) (withEps) or nu lap u per cell (for div tau).
-    void viscousPart(double t, const double* y, double* dy, bool withEps) const
+    /// The viscous operator as coefficients over each cell's open volume; they change only with
+    /// eps and nu_t, so they are rebuilt once per fluid step, not in each of GMRES's products.
+    struct ViscousStencil {
+        std::vector<std::array<double, 6>> face;            ///< a_f / V_c (0: no neighbour)
+        std::vector<std::array<std::uint32_t, 6>> neighbor; ///< the cell itself where none
+        std::vector<double> diag;                           ///< (sum_f a_f + a_inlet + a_wall) / V_c
+        std::vector<double> inlet;                          ///< a_inlet / V_c (bottom cells, else 0)
+    };
+    /// div(eps nu grad u) (withEps) or nu lap u (for div tau), with no slip on the lateral wall
+    /// (its area in the cell at its distance from the centre, or the wall function's u_tau^2/|u|).
+    void buildViscous(ViscousStencil& S, bool withEps) const
     {
         const Grid& g = *mGrid;
+        const std::size_t n = g.size();
         const double h = g.cellSize(), nu = mFluid.viscosity / mFluid.density;
-        auto u = [&](std::size_t c) { return Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]} * (1.0 / mEps[c]); };
-        for (std::size_t c = 0; c < g.size(); ++c) {
-            const Vec3 uc = u(c);
-            Vec3 sum;
-            for (int f = 0; f < 6; ++f) {
-                const auto nb = g.neighbors(c)[std::size_t(f)];
-                const double open = nb >= 0 ? g.faceFraction(c, f) : 0.0;
-                if (nb >= 0) {
-                    const double e = withEps ? 0.5 * (mEps[c] + mEps[std::size_t(nb)]) : 1.0;
-                    sum += (faceViscosity(c, std::size_t(nb), nu) * e * open * area() / h) * (u(std::size_t(nb)) - uc);
-                }
-                if (f == 4 && bottom(c)) { // the inlet
-                    const double ec = withEps ? mEps[c] : 1.0;
-                    sum += (cellViscosity(c, nu) * ec * section(c) * area() / (0.5 * h)) * (inflowVelocity(c, t) - uc);
-                }
+        S.face.assign(n, {});
+        S.neighbor.assign(n, {});
+        S.diag.assign(n, 0.0);
+        S.inlet.assign(n, 0.0);
+        for (std::size_t c = 0; c < n; ++c) {
+            const double volume = g.openVolume(c);
+            double total = 0.0;
+            for (std::size_t f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[f];
+                S.neighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+                if (nb < 0) continue;
+                const double e = withEps ? 0.5 * (mEps[c] + mEps[std::size_t(nb)]) : 1.0;
+                const double a = faceViscosity(c, std::size_t(nb), nu) * e * g.faceFraction(c, int(f)) * area() / h;
+                S.face[c][f] = a / volume;
+                total += a;
             }
-            // No slip on the lateral wall: its area in the cell, at its distance from the centre
-            // (or through the wall function's u_tau^2/|u| with k-epsilon).
-            if (g.wallArea(c) > 0.0) sum -= (wallConductance(c, nu) * (withEps ? mEps[c] : 1.0) * g.wallArea(c)) * uc;
-            for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = sum[d] / g.openVolume(c);
+            const double ec = withEps ? mEps[c] : 1.0;
+            if (bottom(c)) {
+                const double a = cellViscosity(c, nu) * ec * section(c) * area() / (0.5 * h);
+                S.inlet[c] = a / volume;
+                total += a;
+            }
+            if (g.wallArea(c) > 0.0) total += wallConductance(c, nu) * ec * g.wallArea(c);
+            S.diag[c] = total / volume;
+        }
+    }
+    void rebuildViscous()
+    {
+        buildViscous(mViscousEps, true);
+        buildViscous(mViscousPlain, false);
+        mInverseEps.resize(mEps.size());
+        for (std::size_t c = 0; c < mEps.size(); ++c) mInverseEps[c] = 1.0 / mEps[c];
+    }
+    /// dy = the stencil applied to u = y / eps (the inflow velocity U(t)/eps at the inlet).
+    void viscousPart(double t, const double* y, double* dy, const ViscousStencil& S)
+    {
+        const std::size_t n = mGrid->size();
+        mVelocityScratch.resize(n);
+        for (std::size_t c = 0; c < n; ++c)
+            mVelocityScratch[c] = mInverseEps[c] * Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]};
+        const double inflow = mFluid.superficialVelocity(t);
+        for (std::size_t c = 0; c < n; ++c) {
+            Vec3 sum = -S.diag[c] * mVelocityScratch[c];
+            sum.z += S.inlet[c] * inflow * mInverseEps[c];
+            for (std::size_t f = 0; f < 6; ++f) sum += S.face[c][f] * mVelocityScratch[S.neighbor[c][f]];
+            for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = sum[d];
         }
     }
 
@@ -311,19 +351,8 @@ private:
                             void* self)
     {
         auto& m = *static_cast<VolumeAveraged*>(self);
-        const Grid& g = *m.mGrid;
-        const double h = g.cellSize(), nu = m.mFluid.viscosity / m.mFluid.density;
-        m.mViscousDiag.resize(g.size());
-        for (std::size_t c = 0; c < g.size(); ++c) {
-            double k = 0.0;
-            for (int f = 0; f < 6; ++f)
-                if (const auto nb = g.neighbors(c)[std::size_t(f)]; nb >= 0)
-                    k += m.faceViscosity(c, std::size_t(nb), nu) * 0.5 * (m.mEps[c] + m.mEps[std::size_t(nb)]) *
-                         g.faceFraction(c, f) * m.area() / h;
-            if (m.bottom(c)) k += m.cellViscosity(c, nu) * m.mEps[c] * m.section(c) * m.area() / (0.5 * h);
-            if (g.wallArea(c) > 0.0) k += m.wallConductance(c, nu) * m.mEps[c] * g.wallArea(c);
-            m.mViscousDiag[c] = -k / (g.openVolume(c) * m.mEps[c]);
-        }
+        m.mViscousDiag.resize(m.mGrid->size());
+        for (std::size_t c = 0; c < m.mGrid->size(); ++c) m.mViscousDiag[c] = -m.mViscousEps.diag[c] * m.mInverseEps[c];
         *jcur = SUNTRUE;
         return 0;
     }
@@ -443,6 +472,7 @@ private:
 
     void updateFields(CellFields& fields)
     {
+        rebuildViscous(); // nu_t may have changed
         const std::size_t n = mGrid->size();
         mGradP.resize(n);
         for (std::size_t c = 0; c < n; ++c) mGradP[c] = cellGradient(mP, c);
@@ -452,7 +482,7 @@ private:
         std::vector<double> y(3 * n), lap(3 * n);
         for (std::size_t c = 0; c < n; ++c)
             for (int d = 0; d < 3; ++d) y[3 * c + std::size_t(d)] = mEps[c] * mU[c][d];
-        viscousPart(mTime, y.data(), lap.data(), false);
+        viscousPart(mTime, y.data(), lap.data(), mViscousPlain);
         if (mTurbulence) {
             fields.turbulentKineticEnergy = mTurbulence->k();
             fields.dissipationRate = mTurbulence->epsilon();
@@ -472,7 +502,9 @@ private:
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
     double mTime = 0.0, mLastStep = 0.0;
-    std::vector<double> mEps, mP, mViscousDiag, mResidual;
+    std::vector<double> mEps, mP, mViscousDiag, mResidual, mInverseEps;
+    ViscousStencil mViscousEps, mViscousPlain;
+    std::vector<Vec3> mVelocityScratch;
     const std::vector<double>* mEpsOld = nullptr; ///< eps at the start of the fluid step
     double mDt = 1.0;
     std::vector<Vec3> mU, mGradP, mDrag;
