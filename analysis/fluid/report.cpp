@@ -90,7 +90,7 @@ int main(int argc, char** argv)
         v.label = std::string(model) + ", reference";
         variants.push_back(v);
         if (v.model == "volume_averaged") continue; // about 50x slower than real time: one row
-        for (const double ratioCell : {0.5, 2.0}) {
+        for (const double ratioCell : {0.3, 3.0}) { // the reference is 0.5
             BedVariant c = v;
             c.label = std::string(model) + ", cell/particle " + std::to_string(ratioCell).substr(0, 3);
             c.cellSize = ratioCell * 5.88e-3;

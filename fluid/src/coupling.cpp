@@ -203,10 +203,12 @@ public:
                 mMeanDrag[i] = (1.0 / interval) * P.implicitForce.impulse[i];
                 P.implicitForce.impulse[i] = {};
             }
-        if (mModel->layered())
+        if (mModel->layered()) {
             mVoids->spreadLayers(mMeanDrag, mExchangedDrag);
-        else
+        } else {
             mVoids->spread(mMeanDrag, mExchangedDrag);
+            if (P.hasImplicitForce()) mVoids->spread(std::span<const double>(P.implicitForce.coefficient), mCellK);
+        }
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
         mVoids->map(P.position, P.radius); // timed inside: deposit and filter
@@ -221,8 +223,9 @@ public:
         }
 
         t0 = Clock::now();
-        ExchangeState exchange{&mEpsCurrent, &mEpsPrevious, nullptr, nullptr};
+        ExchangeState exchange{&mEpsCurrent, &mEpsPrevious, nullptr, nullptr, nullptr};
         (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
+        if (!mModel->layered() && P.hasImplicitForce()) exchange.dragCoefficient = &mCellK;
         const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval, exchange, mFields);
         mSeconds.model += since(t0);
         mSeconds.predictor += report.predictorSeconds;
@@ -321,7 +324,7 @@ private:
     std::optional<Grid> mGrid;
     std::optional<VoidFraction> mVoids;
     CellFields mFields;
-    std::vector<double> mEpsPrevious, mEpsCurrent, mCellVolumes;
+    std::vector<double> mEpsPrevious, mEpsCurrent, mCellVolumes, mCellK;
     std::vector<Vec3> mCellCenters;
     std::vector<double> mEpsP, mRe, mD, mFhat;
     std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag, mLayerField, mSampledPressureGradient,
@@ -417,6 +420,10 @@ std::vector<ParamSpec> volumeAveragedParams()
                   "grad-div stabilisation gamma grad(div(eps u) + d eps/dt) in the predictor (implicit); 0: off; "
                   "docs/fluid.md, \"volume_averaged\"",
                   0.0, 0.0, 1e3),
+        boolParam("implicit_drag",
+                  "take the drag's dependence on the fluid velocity implicitly in the predictor (stiff drag; the "
+                  "exchange is then exact only at the fluid step's start, docs/fluid.md)",
+                  false),
         stringParam("turbulence", "\"laminar\" or the \"k_epsilon\" eddy viscosity (docs/fluid.md, \"Turbulence\")",
                     "laminar", {"laminar", "k_epsilon"}),
         realParam("turbulence_intensity", "-", "k_epsilon: inflow intensity I, k_in = 1.5 (I U)^2", 0.05, 0.0, 1.0),
@@ -536,6 +543,7 @@ void registerFluidPlugins(Registry& r)
                    s.voidFractionRate = p.flag("void_fraction_rate");
                    s.order = int(p.integer("order"));
                    s.gradDiv = p.real("grad_div");
+                   s.implicitDrag = p.flag("implicit_drag");
                    s.kEpsilon = p.string("turbulence") == "k_epsilon";
                    s.inletIntensity = p.real("turbulence_intensity");
                    if (p.given("turbulence_length")) s.inletLength = p.real("turbulence_length");

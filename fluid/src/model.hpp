@@ -38,6 +38,9 @@ struct ExchangeState {
     /// layered model per axial layer (the other is null).
     const std::vector<Vec3>* dragOnParticles = nullptr;
     const std::vector<Vec3>* dragOnLayers = nullptr;
+    /// 3D models: the particles' drag coefficients K per cell [kg/s], spread like the drag: the
+    /// drag's rate of change with the fluid velocity, for an implicit drag in the predictor.
+    const std::vector<double>* dragCoefficient = nullptr;
 };
 
 /// Diagnostics a model reports after each step.
@@ -94,6 +97,7 @@ struct VolumeAveragedSettings {
     bool voidFractionRate = true;                  ///< keep d eps/dt in the continuity equation
     int order = 3;                                 ///< of the ARK method (2 to 5)
     double gradDiv = 0.0;                          ///< grad-div coefficient gamma [m^2/s]; 0: off
+    bool implicitDrag = false;                     ///< the drag's dependence on u implicit in the predictor
     bool kEpsilon = false;                         ///< the k-epsilon eddy viscosity (else laminar)
     double inletIntensity = 0.05;                  ///< k-epsilon: turbulence intensity of the inflow
     double inletLength = 0.0;                      ///< k-epsilon: its length scale [m]; 0: 0.07 D_h

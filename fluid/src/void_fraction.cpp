@@ -149,15 +149,26 @@ void VoidFraction::map(std::span<const Vec3> position, std::span<const double> r
     }
 }
 
-void VoidFraction::spread(std::span<const Vec3> perParticle, std::vector<Vec3>& perCell)
+template <class T>
+void VoidFraction::spreadAmount(std::span<const T> perParticle, std::vector<T>& perCell, WarmStart<T>& guess)
 {
-    perCell.assign(mGrid.size(), Vec3{});
+    perCell.assign(mGrid.size(), T{});
     for (std::size_t p = 0; p + 1 < mDeposit.start.size() && p < perParticle.size(); ++p)
         for (std::uint32_t k = mDeposit.start[p]; k < mDeposit.start[p + 1]; ++k)
             perCell[std::size_t(mDeposit.cell[k])] += mDeposit.weight[k] * perParticle[p];
     auto t0 = Clock::now();
-    if (mSettings.scheme == VoidScheme::Diffusion) filter(perCell, mWarmMomentum);
+    if (mSettings.scheme == VoidScheme::Diffusion) filter(perCell, guess);
     mFilterSeconds += since(t0);
+}
+
+void VoidFraction::spread(std::span<const Vec3> perParticle, std::vector<Vec3>& perCell)
+{
+    spreadAmount(perParticle, perCell, mWarmMomentum);
+}
+
+void VoidFraction::spread(std::span<const double> perParticle, std::vector<double>& perCell)
+{
+    spreadAmount(perParticle, perCell, mWarmCoefficient);
 }
 
 void VoidFraction::adjoint(std::vector<Vec3>& field)

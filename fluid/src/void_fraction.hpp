@@ -55,6 +55,8 @@ public:
     /// Spreads one vector per particle (a force) over cells with the same weights and filter
     /// as the volume; the cell sum equals the particle sum to round-off.
     void spread(std::span<const Vec3> perParticle, std::vector<Vec3>& perCell);
+    /// The same for a scalar per particle (the drag coefficients K, for the implicit drag).
+    void spread(std::span<const double> perParticle, std::vector<double>& perCell);
 
     /// The adjoint of spread(): a per-cell field as the particles should sample it, so that
     /// sum_p V_p field(x_p) equals sum_c (solid volume)_c field_c and a force taken through a
@@ -82,6 +84,7 @@ private:
     void depositParticle(const Vec3& x, double r);
     template <class T> struct WarmStart;
     template <class T> void filter(std::vector<T>& amount, WarmStart<T>& guess);
+    template <class T> void spreadAmount(std::span<const T> perParticle, std::vector<T>& perCell, WarmStart<T>& guess);
 
     const Grid& mGrid;
     VoidSettings mSettings;
@@ -97,7 +100,7 @@ private:
         std::size_t first = 0, count = 0;
         std::vector<std::vector<T>> steps;
     };
-    WarmStart<double> mWarmVolume;
+    WarmStart<double> mWarmVolume, mWarmCoefficient;
     WarmStart<Vec3> mWarmMomentum, mWarmField;
     struct SectionStencil {
         std::vector<std::array<std::uint32_t, 4>> lateral; ///< -x, +x, -y, +y within the layer

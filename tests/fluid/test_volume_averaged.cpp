@@ -9,7 +9,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <numbers>
 #include <string>
+#include <utility>
 
 using namespace pellet;
 
@@ -170,4 +172,69 @@ duration = 1.0
     const double expected = 1e-3 * std::pow(1.0 + w.time / T, -n);
     EXPECT_NEAR((*k)[centre], expected, 0.02 * expected) << "k at t = " << w.time << " s";
     std::cout << "k(1 s) = " << (*k)[centre] << " (model: " << expected << ")\n";
+}
+
+// A frozen bed of 1 mm spheres in a viscous liquid (mu = 0.1 Pa s): the drag rate beta dt_f/(rho
+// eps) is about 3, past the explicit limit of 2. With the drag's dependence on u implicit the
+// predictor converges in a third of the GMRES iterations and the pressure drop is Ergun's
+// (verification.md §2.2; the Ergun law itself, a 4 d filter as in the plug test).
+TEST(VolumeAveraged, ImplicitDragCarriesAStiffFrozenBed)
+{
+    auto run = [](bool implicit) {
+        std::string text = R"(
+[contact]
+law = "hertz_mindlin"
+[[material]]
+name = "glass"
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+density = 2500
+[[interaction]]
+materials = ["glass", "glass"]
+restitution = 0.1
+friction = 0.05
+[[insert]]
+type = "random"
+count = 900
+material = "glass"
+region = "box"
+min = [-0.0045, -0.0045, 0.0005]
+max = [0.0045, 0.0045, 0.0195]
+distribution = "mono"
+diameter = 1e-3
+fixed = true
+[fluid]
+model = "volume_averaged"
+viscosity = 0.1
+drag = "ergun"
+region = "box"
+box_min = [-0.005, -0.005, 0.0]
+box_max = [0.005, 0.005, 0.04]
+cell_size = 1e-3
+filter_length = 4e-3
+inlet_velocity = 1e-3
+ramp_time = 0.0
+coupling_interval = 50
+[time]
+dt = 4e-5
+accept_large_dt = true
+[[stage]]
+duration = 0.1
+)";
+        text.replace(text.find("coupling_interval"), 0,
+                     std::string("implicit_drag = ") + (implicit ? "true\n" : "false\n"));
+        Scene s = loadSceneText(text, "stiff.toml", builtinRegistry());
+        prepareScene(s, false);
+        World& w = *s.world;
+        EXPECT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+        return std::pair{w.probes.at("fluid/pressure_drop"), w.probes.at("fluid/predictor_linear_iterations")};
+    };
+    const auto [dp, iterations] = run(true);
+    const auto [dpExplicit, iterationsExplicit] = run(false);
+    const double e = 1.0 - 900 * std::numbers::pi / 6.0 * 1e-9 / (0.01 * 0.01 * 0.02), d = 1e-3;
+    const double ergun = 150.0 * 0.1 * (1 - e) * (1 - e) * 1e-3 / (e * e * e * d * d) * 0.02;
+    EXPECT_NEAR(dp, ergun, 0.07 * ergun);
+    EXPECT_LT(iterations, 0.5 * iterationsExplicit);
+    std::cout << "dp " << dp << " Pa (explicit " << dpExplicit << ", Ergun " << ergun << "), GMRES iterations "
+              << iterations << " (explicit " << iterationsExplicit << ")\n";
 }

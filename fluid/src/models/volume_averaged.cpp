@@ -116,6 +116,12 @@ public:
         mEpsOld = &epsOld;
         mDt = dt;
         for (std::size_t c = 0; c < n; ++c) mDrag[c] = (*ex.dragOnParticles)[c];
+        // Implicit drag: its rate per cell, beta_c / (rho V_c) [1/s], about the step's start u^n.
+        mDragRate.assign(n, 0.0);
+        if (mSettings.implicitDrag && ex.dragCoefficient)
+            for (std::size_t c = 0; c < n; ++c)
+                mDragRate[c] = (*ex.dragCoefficient)[c] / (mFluid.density * grid.openVolume(c));
+        mVelocityAtStart = mU;
         mTime = t;
         mPressure->assemble(mEps); // eps changed
         rebuildViscous();
@@ -238,8 +244,21 @@ private:
     {
         auto& m = *static_cast<VolumeAveraged*>(self);
         m.viscousPart(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv), m.mViscousEps);
+        if (m.mSettings.implicitDrag) m.addImplicitDrag(N_VGetArrayPointer(yv), N_VGetArrayPointer(dv));
         if (m.mSettings.gradDiv > 0.0) m.addGradDiv(t, N_VGetArrayPointer(yv), N_VGetArrayPointer(dv));
         return 0;
+    }
+
+    /// The drag on the fluid is -f - beta (u - u^n): f, the particles' drag over the interval, is
+    /// explicit (the exchange), and its change with the fluid velocity since the step's start is
+    /// implicit, which keeps a stiff drag (beta dt_f / (rho eps) above about 2) stable.
+    void addImplicitDrag(const double* y, double* dy) const
+    {
+        for (std::size_t c = 0; c < mGrid->size(); ++c) {
+            if (mDragRate[c] == 0.0) continue;
+            const Vec3 change = (1.0 / mEps[c]) * Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]} - mVelocityAtStart[c];
+            for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] -= mDragRate[c] * change[d];
+        }
     }
 
     /// Grad-div stabilisation: d(eps u)/dt += gamma grad D with D = div(eps u) + d eps/dt the
@@ -352,7 +371,10 @@ private:
     {
         auto& m = *static_cast<VolumeAveraged*>(self);
         m.mViscousDiag.resize(m.mGrid->size());
-        for (std::size_t c = 0; c < m.mGrid->size(); ++c) m.mViscousDiag[c] = -m.mViscousEps.diag[c] * m.mInverseEps[c];
+        for (std::size_t c = 0; c < m.mGrid->size(); ++c) {
+            const double drag = m.mSettings.implicitDrag && !m.mDragRate.empty() ? m.mDragRate[c] : 0.0;
+            m.mViscousDiag[c] = -(m.mViscousEps.diag[c] + drag) * m.mInverseEps[c];
+        }
         *jcur = SUNTRUE;
         return 0;
     }
@@ -504,7 +526,8 @@ private:
     double mTime = 0.0, mLastStep = 0.0;
     std::vector<double> mEps, mP, mViscousDiag, mResidual, mInverseEps;
     ViscousStencil mViscousEps, mViscousPlain;
-    std::vector<Vec3> mVelocityScratch;
+    std::vector<Vec3> mVelocityScratch, mVelocityAtStart;
+    std::vector<double> mDragRate;                ///< beta_c / (rho V_c) of the implicit drag [1/s]
     const std::vector<double>* mEpsOld = nullptr; ///< eps at the start of the fluid step
     double mDt = 1.0;
     std::vector<Vec3> mU, mGradP, mDrag;
