@@ -12,6 +12,7 @@
 // acoustic modes (gamma = 2 c L / pi damps the slowest critically) and vanishes when continuity
 // holds. As c grows the solution tends to the incompressible one (residual reported).
 #include "../model.hpp"
+#include "imex.hpp"
 
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
@@ -22,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -40,7 +42,7 @@ public:
     explicit Axial(const AxialSettings& s) : mSettings(s) { check(SUNContext_Create(nullptr, &mCtx), "context"); }
     ~Axial() override
     {
-        if (mArk) ARKStepFree(&mArk);
+        mArk.reset();
         if (mGmres) SUNLinSolFree(mGmres);
         if (mBand) SUNMatDestroy(mBand);
         if (mY) N_VDestroy(mY);
@@ -75,15 +77,12 @@ public:
             y[P(l)] = 0.0;
             y[J(l + 1)] = fluid.superficialVelocity(t);
         }
-        mArk = ARKStepCreate(explicitRhs, implicitRhs, t, mY, mCtx);
-        if (!mArk) throw std::runtime_error("axial: ARKStepCreate failed");
-        check(ARKStepSetUserData(mArk, this), "user data");
-        check(ARKStepSStolerances(mArk, mSettings.relativeTolerance, mSettings.absoluteTolerance), "tolerances");
+        mArk.emplace("axial", explicitRhs, implicitRhs, this, t, mY, mCtx, mSettings.relativeTolerance,
+                     mSettings.absoluteTolerance);
         mBand = SUNBandMatrix(sunindextype(2 * L), 2, 2, mCtx);
         mGmres = SUNLinSol_Band(mY, mBand, mCtx);
-        check(ARKStepSetLinearSolver(mArk, mGmres, mBand), "linear solver");
-        check(ARKStepSetLinear(mArk, 0), "linear implicit part");
-        check(ARKStepSetMaxNumSteps(mArk, 100000), "max steps");
+        mArk->check(ARKStepSetLinearSolver(mArk->memory(), mGmres, mBand), "linear solver");
+        mArk->check(ARKStepSetLinear(mArk->memory(), 0), "linear implicit part");
         mTime = t;
         fill(fields);
     }
@@ -97,19 +96,10 @@ public:
         layerAverages(grid, *ex.voidFraction, *ex.previousVoidFraction, *ex.dragOnLayers);
         mDt = dt;
         const auto t0 = std::chrono::steady_clock::now();
-        check(ARKStepReInit(mArk, explicitRhs, implicitRhs, t, mY), "ReInit");
-        check(ARKStepSetStopTime(mArk, t + dt), "stop time");
-        if (mLastStep > 0.0) check(ARKStepSetInitStep(mArk, std::min(mLastStep, dt)), "initial step");
-        double reached = t;
-        check(ARKStepEvolve(mArk, t + dt, mY, &reached, ARK_NORMAL), "Evolve");
-        long steps = 0, fe = 0, fi = 0, lin = 0;
-        ARKStepGetNumSteps(mArk, &steps);
-        ARKStepGetNumRhsEvals(mArk, &fe, &fi);
-        ARKStepGetNumLinIters(mArk, &lin);
-        ARKStepGetLastStep(mArk, &mLastStep);
-        report.predictorSteps = int(steps);
-        report.predictorEvaluations = int(fe + fi);
-        report.predictorLinearIterations = int(lin);
+        const ImexIntegrator::Counts counts = mArk->advance(t, dt, mY);
+        report.predictorSteps = counts.steps;
+        report.predictorEvaluations = counts.evaluations;
+        report.predictorLinearIterations = counts.linearIterations;
         report.predictorSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         mTime = t + dt;
         const double* y = N_VGetArrayPointer(mY);
@@ -238,7 +228,7 @@ private:
 
     AxialSettings mSettings;
     SUNContext mCtx = nullptr;
-    void* mArk = nullptr;
+    std::optional<ImexIntegrator> mArk;
     SUNLinearSolver mGmres = nullptr;
     SUNMatrix mBand = nullptr;
     static int P(int l) { return 2 * l; }     ///< index of p'_l
@@ -247,7 +237,7 @@ private:
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
     int L = 0;
-    double h = 0, area = 0, perimeter = 0, hydraulicDiameter = 0, gamma = 0, mTime = 0, mDt = 0, mLastStep = 0;
+    double h = 0, area = 0, perimeter = 0, hydraulicDiameter = 0, gamma = 0, mTime = 0, mDt = 0;
     std::vector<double> mEpsLayer, mEpsOld, mDrag;
 };
 

@@ -10,6 +10,7 @@
 #include "../fast_reductions.hpp"
 #include "../model.hpp"
 #include "../pressure.hpp"
+#include "imex.hpp"
 #include "k_epsilon.hpp"
 
 #include <arkode/arkode_arkstep.h>
@@ -21,6 +22,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -46,7 +48,7 @@ public:
     }
     ~VolumeAveraged() override
     {
-        if (mArk) ARKStepFree(&mArk);
+        mArk.reset();
         if (mGmres) SUNLinSolFree(mGmres);
         if (mY) N_VDestroy(mY);
         SUNContext_Free(&mCtx);
@@ -72,19 +74,17 @@ public:
         // Before ARKStep and GMRES clone their vectors from mY, so that theirs have them too.
         check(N_VEnableFusedOps_Serial(mY, SUNTRUE), "fused vector operations");
         useFastReductions(mY);
-        mArk = ARKStepCreate(explicitRhs, implicitRhs, t, mY, mCtx);
-        if (!mArk) throw std::runtime_error("volume_averaged: ARKStepCreate failed");
-        check(ARKStepSetUserData(mArk, this), "ARKStepSetUserData");
-        check(ARKStepSStolerances(mArk, mSettings.relativeTolerance, mSettings.absoluteTolerance), "tolerances");
+        mArk.emplace("volume_averaged", explicitRhs, implicitRhs, this, t, mY, mCtx, mSettings.relativeTolerance,
+                     mSettings.absoluteTolerance);
+        void* ark = mArk->memory();
         mGmres = SUNLinSol_SPGMR(mY, SUN_PREC_LEFT, 10, mCtx);
         // Classical Gram-Schmidt: one fused multi-dot per Krylov vector (the modified one's
         // separate dot products took 40 % of the predictor).
         check(SUNLinSol_SPGMRSetGSType(mGmres, SUN_CLASSICAL_GS), "GMRES Gram-Schmidt");
-        check(ARKStepSetLinearSolver(mArk, mGmres, nullptr), "ARKStepSetLinearSolver");
-        check(ARKStepSetLinear(mArk, 0), "ARKStepSetLinear"); // the implicit (viscous) part is linear
-        check(ARKStepSetPreconditioner(mArk, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
-        check(ARKStepSetMaxNumSteps(mArk, 100000), "ARKStepSetMaxNumSteps");
-        check(ARKStepSetOrder(mArk, mSettings.order), "ARKStepSetOrder");
+        check(ARKStepSetLinearSolver(ark, mGmres, nullptr), "ARKStepSetLinearSolver");
+        check(ARKStepSetLinear(ark, 0), "ARKStepSetLinear"); // the implicit part is linear (affine)
+        check(ARKStepSetPreconditioner(ark, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
+        check(ARKStepSetOrder(ark, mSettings.order), "ARKStepSetOrder");
         mPressure = std::make_unique<PressureEquation>(grid);
         mPressure->assemble(mEps);
         if (mSettings.kEpsilon) {
@@ -128,20 +128,10 @@ public:
 
         auto t0 = Clock::now();
         packState();
-        check(ARKStepReInit(mArk, explicitRhs, implicitRhs, t, mY), "ARKStepReInit");
-        check(ARKStepSetStopTime(mArk, t + dt), "ARKStepSetStopTime");
-        // ReInit forgets the step size; without this each fluid step restarts from a tiny one.
-        if (mLastStep > 0.0) check(ARKStepSetInitStep(mArk, std::min(mLastStep, dt)), "ARKStepSetInitStep");
-        double reached = t;
-        check(ARKStepEvolve(mArk, t + dt, mY, &reached, ARK_NORMAL), "ARKStepEvolve");
-        long steps = 0, explicitEvals = 0, implicitEvals = 0, linearIterations = 0;
-        ARKStepGetNumSteps(mArk, &steps);
-        ARKStepGetNumRhsEvals(mArk, &explicitEvals, &implicitEvals);
-        ARKStepGetNumLinIters(mArk, &linearIterations);
-        ARKStepGetLastStep(mArk, &mLastStep);
-        report.predictorSteps = int(steps);
-        report.predictorEvaluations = int(explicitEvals + implicitEvals);
-        report.predictorLinearIterations = int(linearIterations);
+        const ImexIntegrator::Counts counts = mArk->advance(t, dt, mY);
+        report.predictorSteps = counts.steps;
+        report.predictorEvaluations = counts.evaluations;
+        report.predictorLinearIterations = counts.linearIterations;
         unpackState();
         report.predictorSeconds = since(t0);
 
@@ -516,14 +506,14 @@ private:
 
     VolumeAveragedSettings mSettings;
     SUNContext mCtx = nullptr;
-    void* mArk = nullptr;
+    std::optional<ImexIntegrator> mArk;
     SUNLinearSolver mGmres = nullptr;
     N_Vector mY = nullptr;
     std::unique_ptr<PressureEquation> mPressure;
     std::unique_ptr<KEpsilon> mTurbulence; ///< null when laminar
     const Grid* mGrid = nullptr;
     FluidProperties mFluid;
-    double mTime = 0.0, mLastStep = 0.0;
+    double mTime = 0.0;
     std::vector<double> mEps, mP, mViscousDiag, mResidual, mInverseEps;
     ViscousStencil mViscousEps, mViscousPlain;
     std::vector<Vec3> mVelocityScratch, mVelocityAtStart;
