@@ -114,9 +114,9 @@ int main(int argc, char** argv)
 
     // 3. The drag laws' expansion, against the homogeneous equilibrium of verification.md §2.5.
     md << "\n## Bed expansion of each drag law (U = 0.132 m/s, 3 d filter)\n\n"
-       << "Not the periodic homogeneous bed of verification.md §2.5 (pellet has no periodic boundaries\n"
-       << "yet): the pipe bed, whose top and packed bottom make it inhomogeneous. eps from the mean\n"
-       << "max(z + r) over 2 s.\n\n| law | eps (pellet, pipe) | eps (homogeneous, §2.5) | H [cm] "
+       << "The pipe bed, whose top and packed bottom make it inhomogeneous (the periodic homogeneous\n"
+       << "bed of verification.md §2.5 is a test: docs/fluid.md, \"The periodic homogeneous bed\"). eps\n"
+       << "from the mean max(z + r) over 2 s.\n\n| law | eps (pellet, pipe) | eps (homogeneous, §2.5) | H [cm] "
           "|\n|---|---|---|---|\n";
     const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742}, {"wen_yu", 0.584},    {"di_felice", 0.609},
                                                    {"rong", 0.635},     {"koch_hill", 0.603}, {"beetstra", 0.624},

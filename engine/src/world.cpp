@@ -124,6 +124,8 @@ std::vector<SavedContact> World::savedContacts() const
 void World::rebuildNeighbors(bool allowReorder)
 {
     const auto saved = savedContacts();
+    if (settings.periodic.any())
+        for (auto& x : particles.position) x = settings.periodic.wrap(x);
     if (allowReorder && settings.reorderInterval > 0 && profile.neighborBuilds % settings.reorderInterval == 0)
         reorder();
     mPairs.referencePosition = particles.position;
@@ -134,18 +136,19 @@ void World::rebuildNeighbors(bool allowReorder)
 
 namespace {
 
-/// A uniform grid of cubic cells over the bounding box of the positions, with particles
-/// sorted by cell (counting sort). Cell size >= the largest possible cut-off distance, so a
-/// pair within the cut-off lies in the same or adjacent cells.
+/// A uniform grid of cells over the bounding box of the positions (over the box along periodic
+/// axes, where the cells wrap), with particles sorted by cell (counting sort). Cells are at
+/// least the largest possible cut-off distance, so a pair within it lies in the same or
+/// adjacent cells.
 struct CellGrid {
-    Vec3 origin;
-    double cell = 1.0;
-    std::int64_t nx = 1, ny = 1, nz = 1;
+    Vec3 origin, cell;
+    std::array<std::int64_t, 3> count{1, 1, 1};
+    std::array<bool, 3> wraps{};
     std::vector<std::uint32_t> start; // ncell + 1
     std::vector<std::uint32_t> items;
     std::vector<std::uint32_t> cellOf;
 
-    CellGrid(const std::vector<Vec3>& x, double cellSize)
+    CellGrid(const std::vector<Vec3>& x, double cellSize, const Periodic& periodic = {})
     {
         const std::size_t n = x.size();
         Vec3 lo = x[0], hi = x[0];
@@ -153,23 +156,30 @@ struct CellGrid {
             lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
             hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
         }
-        origin = lo;
-        cell = cellSize;
         // A few stray particles far away must not make the grid huge: cap the cell count.
         const double maxCells = 8.0 * double(n) + 64.0;
-        for (;;) {
-            nx = std::int64_t((hi.x - lo.x) / cell) + 1;
-            ny = std::int64_t((hi.y - lo.y) / cell) + 1;
-            nz = std::int64_t((hi.z - lo.z) / cell) + 1;
-            if (double(nx) * double(ny) * double(nz) <= maxCells) break;
-            cell *= 1.5;
+        for (double size = cellSize;; size *= 1.5) {
+            double cells = 1.0;
+            for (int k = 0; k < 3; ++k) {
+                wraps[std::size_t(k)] = periodic.axis[std::size_t(k)];
+                if (wraps[std::size_t(k)]) { // whole cells across the box, none below the cut-off
+                    count[std::size_t(k)] = std::max<std::int64_t>(1, std::int64_t(periodic.length(k) / cellSize));
+                    origin[k] = periodic.low[k];
+                    cell[k] = periodic.length(k) / double(count[std::size_t(k)]);
+                } else {
+                    origin[k] = lo[k];
+                    cell[k] = size;
+                    count[std::size_t(k)] = std::int64_t((hi[k] - lo[k]) / size) + 1;
+                }
+                cells *= double(count[std::size_t(k)]);
+            }
+            if (cells <= maxCells || size > 1e300) break;
         }
-        const std::size_t ncell = std::size_t(nx * ny * nz);
+        const std::size_t ncell = std::size_t(count[0] * count[1] * count[2]);
         cellOf.resize(n);
         start.assign(ncell + 1, 0);
         for (std::size_t i = 0; i < n; ++i) {
-            cellOf[i] = std::uint32_t(
-                linear(coord(x[i].x - origin.x, nx), coord(x[i].y - origin.y, ny), coord(x[i].z - origin.z, nz)));
+            cellOf[i] = std::uint32_t(linear(coord(x[i], 0), coord(x[i], 1), coord(x[i], 2)));
             ++start[cellOf[i] + 1];
         }
         std::partial_sum(start.begin(), start.end(), start.begin());
@@ -177,27 +187,34 @@ struct CellGrid {
         std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
         for (std::size_t i = 0; i < n; ++i) items[fill[cellOf[i]]++] = std::uint32_t(i);
     }
-    std::int64_t coord(double d, std::int64_t count) const
+    std::int64_t coord(const Vec3& p, int k) const
     {
-        return std::clamp<std::int64_t>(std::int64_t(d / cell), 0, count - 1);
+        return std::clamp<std::int64_t>(std::int64_t((p[k] - origin[k]) / cell[k]), 0, count[std::size_t(k)] - 1);
     }
-    std::int64_t linear(std::int64_t ix, std::int64_t iy, std::int64_t iz) const { return (iz * ny + iy) * nx + ix; }
+    std::int64_t linear(std::int64_t ix, std::int64_t iy, std::int64_t iz) const
+    {
+        return (iz * count[1] + iy) * count[0] + ix;
+    }
 
-    /// Calls f(j) for every particle in the 27 cells around particle i's cell.
+    /// Calls f(j) for every particle in the 27 cells around cell c (wrapped along periodic
+    /// axes, which have at least three cells, so no cell is visited twice).
     template <class F> void forNeighborCells(std::uint32_t c, F&& f) const
     {
-        const std::int64_t ix = c % nx, iy = (c / nx) % ny, iz = c / (nx * ny);
+        const std::int64_t at[3] = {c % count[0], (c / count[0]) % count[1], c / (count[0] * count[1])};
+        std::int64_t q[3];
+        auto axis = [&](int k, std::int64_t d) {
+            q[k] = at[k] + d;
+            if (wraps[std::size_t(k)]) q[k] = (q[k] + count[std::size_t(k)]) % count[std::size_t(k)];
+            return q[k] >= 0 && q[k] < count[std::size_t(k)];
+        };
         for (std::int64_t dz = -1; dz <= 1; ++dz) {
-            const std::int64_t z = iz + dz;
-            if (z < 0 || z >= nz) continue;
+            if (!axis(2, dz)) continue;
             for (std::int64_t dy = -1; dy <= 1; ++dy) {
-                const std::int64_t y = iy + dy;
-                if (y < 0 || y >= ny) continue;
+                if (!axis(1, dy)) continue;
                 for (std::int64_t dx = -1; dx <= 1; ++dx) {
-                    const std::int64_t xx = ix + dx;
-                    if (xx < 0 || xx >= nx) continue;
-                    const std::int64_t k = linear(xx, y, z);
-                    for (std::uint32_t q = start[k]; q < start[k + 1]; ++q) f(items[q]);
+                    if (!axis(0, dx)) continue;
+                    const std::int64_t k = linear(q[0], q[1], q[2]);
+                    for (std::uint32_t p = start[k]; p < start[k + 1]; ++p) f(items[p]);
                 }
             }
         }
@@ -225,10 +242,9 @@ void World::reorder()
     const CellGrid grid(particles.position, 2.0 * rmax + settings.skin);
     std::vector<std::uint64_t> key(n);
     for (std::size_t i = 0; i < n; ++i) {
-        const Vec3 d = particles.position[i] - grid.origin;
-        key[i] = spreadBits(std::uint64_t(grid.coord(d.x, grid.nx))) |
-                 spreadBits(std::uint64_t(grid.coord(d.y, grid.ny))) << 1 |
-                 spreadBits(std::uint64_t(grid.coord(d.z, grid.nz))) << 2;
+        const Vec3& p = particles.position[i];
+        key[i] = spreadBits(std::uint64_t(grid.coord(p, 0))) | spreadBits(std::uint64_t(grid.coord(p, 1))) << 1 |
+                 spreadBits(std::uint64_t(grid.coord(p, 2))) << 2;
     }
     std::vector<std::uint32_t> order(n);
     std::iota(order.begin(), order.end(), 0u);
@@ -254,13 +270,14 @@ void World::buildPairList()
     const auto& r = particles.radius;
     const double skin = settings.skin;
     const double rmax = *std::max_element(r.begin(), r.end());
-    const CellGrid grid(x, 2.0 * rmax + skin);
+    const Periodic& periodic = settings.periodic;
+    const CellGrid grid(x, 2.0 * rmax + skin, periodic);
 
     auto visit = [&](std::size_t i, auto&& emit) {
         grid.forNeighborCells(grid.cellOf[i], [&](std::uint32_t j) {
             if (j <= i) return;
             const double cut = r[i] + r[j] + skin;
-            if (norm2(x[i] - x[j]) < cut * cut) emit(j);
+            if (norm2(periodic.image(x[i] - x[j])) < cut * cut) emit(j);
         });
     };
     std::vector<std::uint32_t> count(n);
@@ -329,14 +346,15 @@ namespace {
 
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model,
-                double dt, std::atomic<bool>& passedThrough)
+                double dt, const Periodic& periodic, std::atomic<bool>& passedThrough)
 {
+    const bool wraps = periodic.any();
     forEachIndex(P.size(), [&](std::size_t i) {
         const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.omega[i];
         const double ri = P.radius[i], mi = P.mass[i];
         for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
             const std::uint32_t j = L.partner[p];
-            const Vec3 d = xi - P.position[j];
+            const Vec3 d = wraps ? periodic.image(xi - P.position[j]) : xi - P.position[j];
             const double rsum = ri + P.radius[j];
             const double dist2 = norm2(d);
             if (dist2 >= rsum * rsum) {
@@ -487,7 +505,7 @@ void World::computeForces()
     t0 = Clock::now();
     const double dt = settings.dt;
     dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
-        pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt, mPassedThrough);
+        pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt, settings.periodic, mPassedThrough);
     });
     forEachIndex(n, [&](std::size_t i) {
         Vec3 f = particles.force[i], t = particles.torque[i];

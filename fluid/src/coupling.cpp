@@ -103,6 +103,7 @@ public:
             std::cerr << "warning: [fluid] void_fraction = \"centre\" with particles (d = " << dmax
                       << " m) larger than the cells (" << mSettings.cellSize
                       << " m): the void fraction will clip and the bed may freeze; use \"diffusion\"\n";
+        usePeriodicBox(w.settings.periodic);
         mGrid.emplace(mSettings.region, mSettings.cellSize);
         mCellCenters.resize(mGrid->size());
         mCellVolumes.resize(mGrid->size());
@@ -254,6 +255,26 @@ public:
 
 private:
     static double volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+    /// A periodic scene makes the fluid's box periodic along the same axes: the box must be the
+    /// periodic box there, and only the plug model (no inlet, outlet or walls to speak of) runs
+    /// in it yet.
+    void usePeriodicBox(const Periodic& periodic)
+    {
+        if (!periodic.any()) return;
+        Region& r = mSettings.region;
+        if (mModel->name() != "plug")
+            throw SetupError("[fluid]: the " + mModel->name() + " model does not support [periodic] yet (plug does)");
+        if (r.shape != Region::Shape::Box) throw SetupError("[fluid]: with [periodic], the region must be a box");
+        for (int k = 0; k < 3; ++k) {
+            if (!periodic.axis[std::size_t(k)]) continue;
+            const double lo = k == 2 ? r.zMin : r.boxMin[k], hi = k == 2 ? r.zMax : r.boxMax[k];
+            if (std::abs(lo - periodic.low[k]) > 1e-12 || std::abs(hi - periodic.high[k]) > 1e-12)
+                throw SetupError(std::string("[fluid]: box_min/box_max must match the [periodic] box along ") +
+                                 char('x' + k));
+            r.periodic[std::size_t(k)] = true;
+        }
+    }
 
     /// The fields whose forces the fluid's equations balance through eps (pressure gradient,
     /// viscous stress) are sampled through the adjoint of the deposit, so that the particles'

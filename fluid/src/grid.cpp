@@ -81,6 +81,21 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
     const double cx = 0.5 * (xlo + xhi), cy = 0.5 * (ylo + yhi);
     const int nx = int(std::ceil(0.5 * (xhi - xlo) / h - 1e-9)), ny = int(std::ceil(0.5 * (yhi - ylo) / h - 1e-9));
     mOrigin = {cx, cy, region.zMin};
+    mWraps = region.periodic[0] || region.periodic[1] || region.periodic[2];
+    if (mWraps) {
+        if (region.shape != Region::Shape::Box)
+            throw std::invalid_argument("fluid grid: only a box region can be periodic");
+        // The cells must tile a periodic width exactly: an even number of them, centred on the axis.
+        for (int k = 0; k < 2; ++k) {
+            const double width = k == 0 ? xhi - xlo : yhi - ylo, cells = width / h;
+            if (region.periodic[std::size_t(k)] &&
+                (std::abs(cells - std::round(cells)) > 1e-6 || int(std::round(cells)) % 2 != 0))
+                throw std::invalid_argument(
+                    std::string("fluid grid: a periodic box needs an even number of cells across ") +
+                    (k == 0 ? "x" : "y") + " (width " + std::to_string(width) + " m, cell " + std::to_string(h) +
+                    " m)");
+        }
+    }
 
     // The cross-section's cells, then the same pattern on every layer.
     std::vector<std::pair<std::array<int, 2>, double>> section;
@@ -113,7 +128,9 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
     for (std::size_t c = 0; c < mIjk.size(); ++c)
         for (int f = 0; f < 6; ++f) {
             const auto& q = mIjk[c];
-            const std::int32_t n = findInTree(q[0] + dir[f][0], q[1] + dir[f][1], q[2] + dir[f][2]);
+            int a = q[0] + dir[f][0], b = q[1] + dir[f][1], z = q[2] + dir[f][2];
+            if (mWraps) wrap(a, b, z);
+            const std::int32_t n = findInTree(a, b, z);
             mNeighbors[c][std::size_t(f)] = n;
             // A face's open fraction: axial faces are open where the cross-section is (the
             // cell's own fraction); a lateral face is a segment of the cross-section's boundary

@@ -232,10 +232,13 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     const SectionStencil& S = sectionStencil();
     const std::size_t P = g.cellsPerLayer(), L = std::size_t(l1 - l0 + 1);
     // The diagonal (and its inverse) of a layer: interior, at one end of the window, or alone.
-    auto layerKind = [&](std::size_t l) { return L == 1 ? 2 : (l == 0 || l + 1 == L ? 1 : 0); };
+    const bool ring = g.periodicLayers() && L >= 3; // the window is every layer, wrapping
+    auto layerKind = [&](std::size_t l) { return ring ? 0 : (L == 1 ? 2 : (l == 0 || l + 1 == L ? 1 : 0)); };
     auto apply = [&](const std::vector<T>& x, std::vector<T>& y) {
         for (std::size_t l = 0; l < L; ++l) {
             const T* xl = x.data() + l * P;
+            const T* below = l > 0 ? xl - P : (ring ? x.data() + (L - 1) * P : nullptr);
+            const T* above = l + 1 < L ? xl + P : (ring ? x.data() : nullptr);
             T* yl = y.data() + l * P;
             const double* d = S.diag[std::size_t(layerKind(l))].data();
             for (std::size_t c = 0; c < P; ++c) {
@@ -243,10 +246,10 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
                 for (std::size_t q = 0; q < 4; ++q) v -= S.weight[c][q] * xl[S.lateral[c][q]];
                 yl[c] = v;
             }
-            if (l > 0)
-                for (std::size_t c = 0; c < P; ++c) yl[c] -= S.vertical[c] * xl[c - P];
-            if (l + 1 < L)
-                for (std::size_t c = 0; c < P; ++c) yl[c] -= S.vertical[c] * xl[c + P];
+            if (below)
+                for (std::size_t c = 0; c < P; ++c) yl[c] -= S.vertical[c] * below[c];
+            if (above)
+                for (std::size_t c = 0; c < P; ++c) yl[c] -= S.vertical[c] * above[c];
         }
     };
     // The Jacobi preconditioner over the window (kept while the window stays).
@@ -355,6 +358,7 @@ const VoidFraction::SectionStencil& VoidFraction::sectionStencil()
 VoidFraction::Window VoidFraction::window() const
 {
     const Grid& g = mGrid;
+    if (g.periodicLayers()) return {0, g.layers() - 1}; // a ring of layers has no ends
     Window w{g.layers(), -1};
     for (auto c : mDeposit.cell)
         w.first = std::min(w.first, g.layer(std::size_t(c))), w.last = std::max(w.last, g.layer(std::size_t(c)));
@@ -362,27 +366,58 @@ VoidFraction::Window VoidFraction::window() const
     return {std::max(0, w.first - margin), std::min(g.layers() - 1, w.last + margin)};
 }
 
+namespace {
+
+/// Solves the tridiagonal system lower_k x_k-1 + diag_k x_k + upper_k x_k+1 = r_k (Thomas).
+void thomas(std::span<const double> lower, std::span<const double> diag, std::span<const double> upper,
+            std::span<Vec3> x)
+{
+    const std::size_t n = diag.size();
+    std::vector<double> c(n);
+    double previous = 0.0;
+    for (std::size_t k = 0; k < n; ++k) {
+        const double denominator = diag[k] - lower[k] * previous;
+        x[k] = (1.0 / denominator) * (x[k] - lower[k] * (k > 0 ? x[k - 1] : Vec3{}));
+        c[k] = previous = upper[k] / denominator;
+    }
+    for (std::size_t k = n - 1; k-- > 0;) x[k] -= c[k] * x[k + 1];
+}
+
+} // namespace
+
 void VoidFraction::filterLayers(std::vector<Vec3>& conc, Window w)
 {
-    // Each step: C_k + beta (2 C_k - C_k-1 - C_k+1) = C_k^old with beta = kappa / h^2 and
-    // zero flux at the window's ends; a tridiagonal (Thomas) solve.
+    // Each step: C_k + beta (2 C_k - C_k-1 - C_k+1) = C_k^old with beta = kappa / h^2, with zero
+    // flux at the window's ends (Thomas), or around the ring of layers of a periodic box
+    // (Sherman-Morrison on the cyclic system, Press et al., Numerical Recipes 2.7).
     const double h = mGrid.cellSize();
     const double beta = mSettings.filterLength * mSettings.filterLength / (4.0 * mSettings.filterSteps) / (h * h);
-    const int n = w.last - w.first + 1;
-    if (n <= 1) return;
-    std::vector<double> upper(static_cast<std::size_t>(n));
-    std::vector<Vec3> x(static_cast<std::size_t>(n));
+    const std::size_t n = std::size_t(w.last - w.first + 1);
+    const bool ring = mGrid.periodicLayers() && n >= 3;
+    if (n <= 1 || (mGrid.periodicLayers() && !ring)) return;
+    std::vector<double> lower(n, -beta), upper(n, -beta), diag(n, 1.0 + 2.0 * beta);
+    std::span<Vec3> x(conc.data() + w.first, n);
+    if (!ring) {
+        lower[0] = upper[n - 1] = 0.0;
+        diag[0] = diag[n - 1] = 1.0 + beta;
+        for (int step = 0; step < mSettings.filterSteps; ++step) thomas(lower, diag, upper, x);
+        return;
+    }
+    // The corners A[0][n-1] = A[n-1][0] = -beta: A = T + u v^T with u = (g, 0..0, -beta),
+    // v = (1, 0..0, -beta / g), g = -diag_0.
+    const double g = -diag[0];
+    std::vector<double> modified = diag;
+    modified[0] -= g, modified[n - 1] -= beta * beta / g;
+    lower[0] = upper[n - 1] = 0.0;
+    std::vector<Vec3> z(n);
+    z[0] = {g, g, g}, z[n - 1] = {-beta, -beta, -beta};
+    thomas(lower, modified, upper, z);
     for (int step = 0; step < mSettings.filterSteps; ++step) {
-        double previousUpper = 0.0;
-        for (int k = 0; k < n; ++k) {
-            const double lower = k > 0 ? -beta : 0.0, up = k + 1 < n ? -beta : 0.0;
-            const double diag = 1.0 - lower - up - lower * previousUpper;
-            const Vec3 prev = k > 0 ? x[std::size_t(k - 1)] : Vec3{};
-            x[std::size_t(k)] = (1.0 / diag) * (conc[std::size_t(w.first + k)] - lower * prev);
-            upper[std::size_t(k)] = previousUpper = up / diag;
+        thomas(lower, modified, upper, x);
+        for (int d = 0; d < 3; ++d) {
+            const double f = (x[0][d] - beta * x[n - 1][d] / g) / (1.0 + z[0][d] - beta * z[n - 1][d] / g);
+            for (std::size_t k = 0; k < n; ++k) x[k][d] -= f * z[k][d];
         }
-        for (int k = n - 2; k >= 0; --k) x[std::size_t(k)] -= upper[std::size_t(k)] * x[std::size_t(k + 1)];
-        for (int k = 0; k < n; ++k) conc[std::size_t(w.first + k)] = x[std::size_t(k)];
     }
 }
 

@@ -207,7 +207,7 @@ private:
                 a.push_back(P.id[i]);
                 b.push_back(P.id[j]);
                 f.push_back(L.force[p]);
-                const Vec3 d = P.position[i] - P.position[j];
+                const Vec3 d = w.settings.periodic.image(P.position[i] - P.position[j]);
                 n.push_back(d * (1.0 / norm(d)));
                 fn.push_back(L.normalForce[p]);
                 overlap.push_back(L.overlap[p]);

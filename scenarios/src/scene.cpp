@@ -61,6 +61,17 @@ std::vector<ParamSpec> neighborParams()
                      "reorder the particles along a Morton curve every this many list builds (0: never)", 20, 0, 1e9)};
 }
 
+std::vector<ParamSpec> periodicParams()
+{
+    ParamSpec axes;
+    axes.key = "axes";
+    axes.type = ParamType::StringList;
+    axes.doc = "the periodic axes, any of \"x\", \"y\", \"z\"";
+    axes.fallback = ParamValue(std::vector<std::string>{"x", "y", "z"});
+    return {axes, vectorParam("min", "m", "low corner of the periodic box", std::nullopt),
+            vectorParam("max", "m", "high corner of the periodic box", std::nullopt)};
+}
+
 std::vector<ParamSpec> materialParams()
 {
     return {stringParam("name", "name the other tables refer to", std::nullopt),
@@ -336,6 +347,10 @@ std::vector<TableDoc> sceneTables()
     return {{"[scene]", "name and seed", sceneParams()},
             {"[time]", "the time step (docs/contact-models.md, \"Time step\")", timeParams()},
             {"[neighbors]", "the Verlet list", neighborParams()},
+            {"[periodic]",
+             "periodic boundaries: the box repeats along the given axes (each at least three cut-off distances, "
+             "2 r_max + skin, long)",
+             periodicParams()},
             {"[[material]]", "one table per material; particles and walls name them", materialParams()},
             {"[[interaction]]", "one table per pair of materials that can touch", interactionParams()},
             {"[[stage]]", "the run is a list of stages, run in order", stageParams()}};
@@ -363,9 +378,9 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
         throw SceneError(s.str());
     }
 
-    const std::vector<std::string> topLevel = {"scene",       "time",       "neighbors", "contact", "material",
-                                               "interaction", "gravity",    "wall",      "insert",  "fluid",
-                                               "output",      "checkpoint", "stage"};
+    const std::vector<std::string> topLevel = {"scene",    "time",        "neighbors",  "periodic", "contact",
+                                               "material", "interaction", "gravity",    "wall",     "insert",
+                                               "fluid",    "output",      "checkpoint", "stage"};
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (std::find(topLevel.begin(), topLevel.end(), key) != topLevel.end()) continue;
@@ -406,6 +421,22 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     scene.requestedSkin = optionalReal(nt, "skin", np);
     scene.skinFraction = np.real("skin_fraction");
     world.settings.reorderInterval = int(np.integer("reorder_interval"));
+
+    // [periodic]
+    if (subTable(root, "periodic", file)) {
+        auto [pt, pw] = table("periodic");
+        const Params pp = checkTable(pt, periodicParams(), pw);
+        Periodic& periodic = world.settings.periodic;
+        periodic.low = pp.vector("min"), periodic.high = pp.vector("max");
+        for (const auto& a : pp.get<std::vector<std::string>>("axes")) {
+            if (a != "x" && a != "y" && a != "z")
+                fail(pw, pt.get("axes")->source(), "axes", "unknown axis '" + a + "'; allowed: x, y, z");
+            const int k = a[0] - 'x';
+            periodic.axis[std::size_t(k)] = true;
+            if (!(periodic.high[k] > periodic.low[k]))
+                fail(pw, pt.get("max")->source(), "max", "max must exceed min along the periodic axis " + a);
+        }
+    }
 
     // [[material]]
     const auto materials = tableArray(root, "material", file);
@@ -538,6 +569,15 @@ void prepareScene(Scene& scene, bool restarting, bool setupOthers)
 
     const double dmax = 2.0 * *std::max_element(w.particles.radius.begin(), w.particles.radius.end());
     w.settings.skin = scene.requestedSkin ? *scene.requestedSkin : scene.skinFraction * dmax;
+    const Periodic& periodic = w.settings.periodic;
+    for (int k = 0; k < 3; ++k)
+        if (periodic.axis[std::size_t(k)] && periodic.length(k) < 3.0 * (dmax + w.settings.skin)) {
+            std::ostringstream s;
+            s << file << ": [periodic]: the box is " << periodic.length(k) << " m along " << char('x' + k)
+              << ", shorter than three cut-off distances (3 (d_max + skin) = " << 3.0 * (dmax + w.settings.skin)
+              << " m); make it longer or the skin smaller";
+            throw SceneError(s.str());
+        }
 
     scene.scales = timeScales(w, scene.policy.impactSpeed);
     const double limit = stableTimeStepLimit(scene.scales);

@@ -50,7 +50,7 @@ PairSet touching(const World& w)
 }
 
 /// A random polydisperse gas: radii log-uniform over a factor `ratio`, no overlaps.
-void randomGas(World& w, std::size_t n, double ratio, std::uint32_t seed)
+void randomGas(World& w, std::size_t n, double ratio, std::uint32_t seed, const Periodic& periodic = {})
 {
     std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
@@ -63,7 +63,7 @@ void randomGas(World& w, std::size_t n, double ratio, std::uint32_t seed)
             x = {box * u(rng), box * u(rng), box * u(rng)};
             free = true;
             for (std::size_t j = 0; j < w.particles.size() && free; ++j)
-                free = norm(x - w.particles.position[j]) > r + w.particles.radius[j];
+                free = norm(periodic.image(x - w.particles.position[j])) > r + w.particles.radius[j];
         }
         w.particles.add({x, {u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5}, {}, r, 2500, 0, kFlagNone});
     }
@@ -115,4 +115,58 @@ TEST(NeighborList, HistoryOfASlidingContactSurvivesForcedRebuilds)
     EXPECT_GT(buildsMany, 50u);
     EXPECT_LT(buildsFew, 3u);
     EXPECT_EQ(xFew, xMany); // bitwise: the history is carried, not restarted
+}
+
+// Periodic boundaries: the list is the brute-force minimum-image one in a box that repeats
+// along all three axes, and a head-on collision across a face exchanges the two velocities
+// (equal elastic spheres) with the momentum kept to round-off.
+TEST(NeighborList, PeriodicBoxFindsEveryPairThroughTheFaces)
+{
+    World w;
+    test::oneMaterial(w, 1e7, 0.3, 2500, 0.5, 0.5);
+    w.settings.periodic = {{true, true, true}, {0.0, 0.0, 0.0}, {0.16, 0.16, 0.16}};
+    randomGas(w, 600, 10.0, 4, w.settings.periodic);
+    w.settings.skin = 0.4e-3;
+    w.settings.reorderInterval = 1;
+    w.settings.dt = 2e-5;
+    w.initialize();
+    const Periodic& box = w.settings.periodic;
+    auto imaged = [&](const std::vector<Vec3>& x, double extra) {
+        PairSet s;
+        const auto& P = w.particles;
+        for (std::size_t i = 0; i < P.size(); ++i)
+            for (std::size_t j = i + 1; j < P.size(); ++j) {
+                const double cut = P.radius[i] + P.radius[j] + extra;
+                if (norm2(box.image(x[i] - x[j])) < cut * cut) s.insert(std::minmax(P.id[i], P.id[j]));
+            }
+        return s;
+    };
+    const PairSet first = imaged(w.pairs().referencePosition, w.settings.skin);
+    EXPECT_EQ(listed(w), first);
+    EXPECT_GT(first.size(), bruteForce(w, w.pairs().referencePosition, w.settings.skin).size()); // some through faces
+    for (int step = 0; step < 400; ++step) {
+        ASSERT_TRUE(w.advance());
+        ASSERT_EQ(touching(w), imaged(w.particles.position, 0.0)) << "step " << step;
+    }
+    for (const Vec3& x : w.pairs().referencePosition)
+        for (int k = 0; k < 3; ++k) EXPECT_TRUE(x[k] >= 0.0 && x[k] < 0.16); // wrapped at the builds
+}
+
+TEST(NeighborList, PeriodicCollisionThroughAFaceExchangesTheVelocities)
+{
+    World w;
+    test::oneMaterial(w, 1e7, 0.3, 2500, 1.0, 0.0); // restitution 1, no friction
+    const double r = 1e-3, L = 0.01, v = 0.1;
+    w.particles.add({{L - 1.5 * r, 0.005, 0.005}, {v, 0, 0}, {}, r, 2500, 0, kFlagNone});
+    w.particles.add({{1.5 * r, 0.005, 0.005}, {-v, 0, 0}, {}, r, 2500, 0, kFlagNone});
+    w.settings.skin = 0.2e-3;
+    w.settings.dt = 2e-7;
+    w.settings.periodic = {{true, false, false}, {0.0, 0.0, 0.0}, {L, 0.01, 0.01}};
+    w.initialize();
+    for (int k = 0; k < 40000; ++k) ASSERT_TRUE(w.advance()); // 1 mm apart at 0.2 m/s: contact at 5 ms
+    const auto& index = w.particles.indexById();
+    const Vec3 a = w.particles.velocity[index[0]], b = w.particles.velocity[index[1]];
+    EXPECT_NEAR(a.x + b.x, 0.0, 1e-15);
+    EXPECT_NEAR(a.x, -v, 1e-3 * v); // the collision happened across x = L and reversed them
+    EXPECT_NEAR(b.x, v, 1e-3 * v);
 }

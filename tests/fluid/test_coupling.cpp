@@ -2,6 +2,7 @@
 // terminal velocity (verification.md §2.1), a fluidized bed whose pressure drop carries its
 // buoyant weight (§2.2), and the momentum exchange cancelling to round-off.
 #include "fluid_cases.hpp"
+#include "pellet/fluid/drag.hpp"
 #include "pellet/plugins/h5.hpp"
 #include "scene.hpp"
 #include "session.hpp"
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <iostream>
 #include <numbers>
+#include <random>
 #include <sstream>
 
 using namespace pellet;
@@ -277,4 +279,123 @@ duration = 0.05
     std::ifstream xdmf(opt.outputPath->string() + ".xdmf");
     const std::string sidecar((std::istreambuf_iterator<char>(xdmf)), std::istreambuf_iterator<char>());
     EXPECT_NE(sidecar.find("fields/fluid/void_fraction"), std::string::npos);
+}
+
+namespace {
+
+/// The superficial slip U_s at which a homogeneous bed of void fraction eps is in equilibrium
+/// under the law (verification.md §2.5): 3 pi mu d Fhat(eps, rho d U_s / mu) U_s = eps W'.
+double equilibriumSlip(const fluid::DragLaw& law, double eps)
+{
+    const double d = 5.88e-3, mu = 1e-3, rho = 1000.0;
+    const double weight = (2330.0 - rho) * 9.81 * pi / 6.0 * d * d * d;
+    auto excess = [&](double U) {
+        const double re = rho * d * U / mu;
+        double fhat = 0.0;
+        const pellet_drag_batch batch{1, &eps, &re, &d, rho, mu, &fhat};
+        law.evaluate(&batch);
+        return 3.0 * pi * mu * d * fhat * U - eps * weight;
+    };
+    double lo = 1e-6, hi = 5.0;
+    for (int it = 0; it < 200; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (excess(mid) > 0.0 ? hi : lo) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+} // namespace
+
+// verification.md §2.5: a periodic, wall-free bed at the void fraction a drag law implies for
+// U = 0.132 m/s carries itself at that U: its mean particle velocity stays near zero. The bed's
+// measured superficial slip U - eps <v_z> is turned back into the void fraction the law would put
+// it at, which must be the table's within 2 %. A box of 8 x 8 x 16 diameters, cells of about d/2,
+// the plug model, the particles on a jittered lattice at the start; mean over the last 2 of 3 s.
+// The filter is 4 d wide, so that a sphere sees the bed's void fraction, not its own volume: with
+// the default b = d every bed rises (docs/fluid.md, "What sets the bed height").
+TEST(FluidCoupling, PeriodicHomogeneousBedSitsAtTheDragLawsEquilibrium)
+{
+    // Every built-in law but two: Schiller-Naumann, whose 0.422 is below random packing (§2.5),
+    // and Tenneti, whose bed settles 4.4 % denser than its 0.553 (0.529; its Re = 776 is outside
+    // the law's range, and the cause is not known yet: docs/fluid.md). Ergun alone has Gidaspow's
+    // root (Gidaspow is Ergun below 0.8).
+    const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742},  {"ergun", 0.742}, {"wen_yu", 0.584},
+                                                   {"di_felice", 0.609}, {"rong", 0.635},  {"koch_hill", 0.603},
+                                                   {"beetstra", 0.624},  {"tang", 0.534}};
+    const double width = 0.048, height = 0.096, d = 5.88e-3, U = 0.132;
+    for (const auto& [name, table] : laws) {
+        const fluid::DragLaw& law = *fluid::findDragLaw(name);
+        EXPECT_NEAR(equilibriumSlip(law, table), U, 0.01 * U) << name << ": the law against verification.md §2.5";
+        // N spheres for the table's eps on a lattice (jittered, so the bed does not start ordered).
+        const int count = int(std::lround((1.0 - table) * width * width * height / (pi / 6.0 * d * d * d)));
+        const double eps = 1.0 - count * pi / 6.0 * d * d * d / (width * width * height);
+        const int nx = 8, nz = 2 * nx, sites = nx * nx * nz; // spacing 6 mm
+        ASSERT_LE(count, sites);
+        test::TempDir dir("periodic-bed");
+        std::ofstream csv(dir.path / "bed.csv");
+        csv << "id,x,y,z,radius,vx,vy,vz\n";
+        std::mt19937_64 rng(5);
+        std::uniform_real_distribution<double> jitter(-0.05e-3, 0.05e-3);
+        for (int k = 0; k < count; ++k) {
+            const int site = int(std::int64_t(k) * sites / count); // spread evenly over the lattice
+            const int i = site % nx, j = (site / nx) % nx, l = site / (nx * nx);
+            csv << k << "," << -0.5 * width + (i + 0.5) * width / nx + jitter(rng) << ","
+                << -0.5 * width + (j + 0.5) * width / nx + jitter(rng) << "," << (l + 0.5) * height / nz + jitter(rng)
+                << "," << 0.5 * d << ",0,0,0\n";
+        }
+        csv.close();
+        std::ostringstream text;
+        text << kMaterials << R"(
+[periodic]
+min = [-0.024, -0.024, 0.0]
+max = [0.024, 0.024, 0.096]
+[[insert]]
+type = "file"
+path = "bed.csv"
+material = "glass"
+[fluid]
+model = "plug"
+drag = ")" << name
+             << R"("
+region = "box"
+box_min = [-0.024, -0.024, 0.0]
+box_max = [0.024, 0.024, 0.096]
+cell_size = 3e-3
+filter_length = 0.0235
+inlet_velocity = 0.132
+ramp_time = 0.0
+deposit = "divided"
+force_update = "fluid_step"
+[[stage]]
+duration = 1.0
+[[stage]]
+duration = 2.0
+)";
+        Scene s = loadSceneText(text.str(), dir.path / "bed.toml", builtinRegistry());
+        prepareScene(s, false);
+        World& w = *s.world;
+        std::vector<Stage> settle{s.stages[0]};
+        ASSERT_EQ(runStages(w, settle, false, {}).status, RunStatus::Completed) << name;
+        double sum = 0.0;
+        long samples = 0;
+        const double end = w.time + 2.0;
+        while (w.time < end - 0.5 * w.settings.dt) {
+            ASSERT_TRUE(w.advance()) << name << ": " << *w.failure();
+            if (w.step % 100 != 0) continue;
+            double vz = 0.0;
+            for (const auto& v : w.particles.velocity) vz += v.z;
+            sum += vz / double(w.particles.size()), ++samples;
+        }
+        const double meanVz = sum / double(samples), slip = U - eps * meanVz;
+        // The void fraction at which the law puts a bed with this slip.
+        double lo = 0.4, hi = 0.95;
+        for (int it = 0; it < 60; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (equilibriumSlip(law, mid) < slip ? lo : hi) = mid;
+        }
+        const double implied = 0.5 * (lo + hi);
+        std::cout << name << ": eps " << eps << ", <v_z> " << meanVz << " m/s, slip " << slip << " m/s, implied eps "
+                  << implied << " (table " << table << ")\n";
+        EXPECT_NEAR(implied, table, 0.02 * table) << name;
+    }
 }

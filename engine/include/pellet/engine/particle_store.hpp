@@ -54,8 +54,8 @@ struct ParticleStore {
     /// accumulates the momentum it gave each particle, for the plugin to hand back to its field.
     struct ImplicitForce {
         std::vector<double> coefficient; ///< K [kg/s]
-        std::vector<Vec3> target;  ///< [m/s]
-        std::vector<Vec3> impulse; ///< [N s], accumulated by the integrator
+        std::vector<Vec3> target;        ///< [m/s]
+        std::vector<Vec3> impulse;       ///< [N s], accumulated by the integrator
     } implicitForce;
     bool hasImplicitForce() const { return mImplicitForceEnabled; }
     void enableImplicitForce();

@@ -7,6 +7,7 @@
 #include "pellet/engine/contacts.hpp"
 #include "pellet/engine/material.hpp"
 #include "pellet/engine/particle_store.hpp"
+#include "pellet/engine/periodic.hpp"
 #include "pellet/engine/plugin.hpp"
 #include "pellet/engine/walls.hpp"
 
@@ -25,6 +26,7 @@ struct EngineSettings {
     double dt = 0.0;          ///< time step [s]
     double skin = 0.0;        ///< Verlet skin [m]
     int reorderInterval = 20; ///< reorder along a Morton curve every this many list builds (0: never)
+    Periodic periodic;        ///< periodic axes of the box (none by default)
 };
 
 /// Wall-clock seconds spent in each phase of the step.

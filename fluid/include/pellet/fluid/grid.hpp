@@ -20,6 +20,7 @@ struct Region {
     double centerX = 0.0, centerY = 0.0, radius = 0.0; ///< cylinder [m]
     Vec3 boxMin, boxMax;                               ///< box [m] (x, y; z from zMin, zMax)
     double zMin = 0.0, zMax = 0.0;                     ///< [m]
+    std::array<bool, 3> periodic{};                    ///< box: the faces of these axes wrap
     double crossSection() const;                       ///< [m^2]
 };
 
@@ -40,6 +41,7 @@ public:
     /// (the tree's accessor cost 16 us per step for 100 particles in the coupling's hot loop).
     std::int32_t find(int i, int j, int k) const
     {
+        if (mWraps) wrap(i, j, k);
         const int a = i + mNx, b = j + mNy;
         if (a < 0 || b < 0 || a >= 2 * mNx || b >= 2 * mNy || k < 0 || k >= mLayers) return -1;
         const std::int32_t s = mSection[std::size_t(a * 2 * mNy + b)];
@@ -68,6 +70,9 @@ public:
     double wallArea(std::size_t c) const { return mWallArea[c]; }
     double wallDistance(std::size_t c) const { return mWallDistance[c]; }
 
+    /// Whether the layers wrap (a periodic box along z: no inlet, no outlet).
+    bool periodicLayers() const { return mRegion.periodic[2]; }
+
     /// Axial slabs: layer of cell c counted from the inlet, and the number of layers.
     int layer(std::size_t c) const { return mIjk[c][2]; }
     int layers() const { return mLayers; }
@@ -75,11 +80,20 @@ public:
 
 private:
     void computeWalls(int nx, int ny);
+    /// Integer coordinates moved into the box along its periodic axes.
+    void wrap(int& i, int& j, int& k) const
+    {
+        auto into = [](int& q, int lo, int n) { q = lo + ((q - lo) % n + n) % n; };
+        if (mRegion.periodic[0]) into(i, -mNx, 2 * mNx);
+        if (mRegion.periodic[1]) into(j, -mNy, 2 * mNy);
+        if (mRegion.periodic[2]) into(k, 0, mLayers);
+    }
 
     Region mRegion;
     double mH;
     Vec3 mOrigin; ///< low corner of cell (0, 0, 0)
     int mLayers = 0, mNx = 0, mNy = 0;
+    bool mWraps = false;
     std::int32_t mPerLayer = 0;
     std::vector<std::int32_t> mSection; ///< (2 nx) x (2 ny) cross-section -> index within a layer
     std::vector<std::array<int, 3>> mIjk;
