@@ -316,9 +316,9 @@ double equilibriumSlip(const fluid::DragLaw& law, double eps)
 TEST(FluidCoupling, PeriodicHomogeneousBedSitsAtTheDragLawsEquilibrium)
 {
     // Every built-in law but two: Schiller-Naumann, whose 0.422 is below random packing (§2.5),
-    // and Tenneti, whose bed settles 4.4 % denser than its 0.553 (0.529; its Re = 776 is outside
-    // the law's range, and the cause is not known yet: docs/fluid.md). Ergun alone has Gidaspow's
-    // root (Gidaspow is Ergun below 0.8).
+    // and Tenneti, whose bed does not stay homogeneous (its spheres gather at eps 0.53 +- 0.07 in
+    // the 0.553 box and it implies 0.529; docs/fluid.md). Ergun alone has Gidaspow's root
+    // (Gidaspow is Ergun below 0.8).
     const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742},  {"ergun", 0.742}, {"wen_yu", 0.584},
                                                    {"di_felice", 0.609}, {"rong", 0.635},  {"koch_hill", 0.603},
                                                    {"beetstra", 0.624},  {"tang", 0.534}};
