@@ -2,6 +2,7 @@
 // terminal velocity (verification.md §2.1), a fluidized bed whose pressure drop carries its
 // buoyant weight (§2.2), and the momentum exchange cancelling to round-off.
 #include "fluid_cases.hpp"
+#include "fluid_scenes.hpp"
 #include "pellet/fluid/drag.hpp"
 #include "pellet/plugins/h5.hpp"
 #include "scene.hpp"
@@ -30,18 +31,7 @@ Scene load(const std::string& text)
     return s;
 }
 
-const char* kMaterials = R"(
-[contact]
-law = "hertz_mindlin"
-[[material]]
-name = "glass"
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-density = 2330
-[[interaction]]
-materials = ["glass", "glass"]
-restitution = 0.1
-friction = 0.05
+const std::string kMaterials = test::kGlassInContact + R"(
 [gravity]
 acceleration = [0, 0, -9.81]
 )";
@@ -52,7 +42,7 @@ TEST(FluidCoupling, SingleSphereReachesTheSchillerNaumannTerminalVelocity)
 {
     // verification.md §2.1: d = 5.88 mm, 2330 kg/m^3 in water, U_t = 0.4822 m/s (Re_t = 2835,
     // C_D = 0.44). A wide box (10 d), fluid at rest, filter of 3 d so that eps ~ 1 at the sphere.
-    const std::string text = std::string(kMaterials) + R"(
+    const std::string text = kMaterials + R"(
 [[insert]]
 type = "particle"
 material = "glass"
@@ -210,7 +200,7 @@ TEST(FluidCoupling, AxialModelBedCarriesTheBuoyantWeight)
 TEST(FluidCoupling, OutputHoldsTheCellFieldsAndTheSolidVolume)
 {
     test::TempDir dir("fluid-output");
-    const std::string text = std::string(kMaterials) + R"(
+    const std::string text = kMaterials + R"(
 [scene]
 name = "fields"
 [[insert]]

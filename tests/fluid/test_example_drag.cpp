@@ -1,5 +1,6 @@
 // The template drag library (plugins/example_drag), built out of tree by example_drag.sh:
 // pellet loads it, and its values are those of the built-in Wen-Yu law it reimplements.
+#include "fluid_scenes.hpp"
 #include "pellet/fluid/drag.hpp"
 #include "scene.hpp"
 #include "session.hpp"
@@ -32,12 +33,7 @@ TEST(ExampleDragLibrary, LoadsAndMatchesTheBuiltinWenYu)
 
 TEST(ExampleDragLibrary, AScenePicksItUp)
 {
-    const std::string text = std::string(R"(
-[[material]]
-name = "glass"
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-density = 2330
+    const std::string text = test::kGlass + std::string(R"(
 [[insert]]
 type = "particle"
 material = "glass"

@@ -1,5 +1,6 @@
 // The volume-averaged model in the empty pipe: laminar Poiseuille flow (profile and pressure
 // drop) and mass conservation to the solver's tolerance.
+#include "fluid_scenes.hpp"
 #include "pellet/fluid/view.hpp"
 #include "scene.hpp"
 #include "session.hpp"
@@ -17,12 +18,7 @@ using namespace pellet;
 
 namespace {
 
-const char* kEmptyPipe = R"(
-[[material]]
-name = "glass"
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-density = 2330
+const std::string kEmptyPipe = test::kGlass + R"(
 [[insert]]
 type = "particle"          # a tiny fixed sphere at the outlet: a scene needs one
 material = "glass"
@@ -124,12 +120,7 @@ TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
 // constant C2 = 1.92 sets the decay exponent). Checked in the box's centre, far from its walls.
 TEST(KEpsilon, HomogeneousTurbulenceDecaysAsTheModelPredicts)
 {
-    const char* text = R"(
-[[material]]
-name = "glass"
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-density = 2330
+    const std::string text = test::kGlass + R"(
 [[insert]]
 type = "particle"
 material = "glass"
@@ -181,18 +172,7 @@ duration = 1.0
 TEST(VolumeAveraged, ImplicitDragCarriesAStiffFrozenBed)
 {
     auto run = [](bool implicit) {
-        std::string text = R"(
-[contact]
-law = "hertz_mindlin"
-[[material]]
-name = "glass"
-youngs_modulus = 5e6
-poisson_ratio = 0.3
-density = 2500
-[[interaction]]
-materials = ["glass", "glass"]
-restitution = 0.1
-friction = 0.05
+        std::string text = test::kGlassInContact + R"(
 [[insert]]
 type = "random"
 count = 900

@@ -1,0 +1,26 @@
+#pragma once
+// Scene-text pieces the fluid tests share: the glass of the reference study (E softened to
+// 5e6 Pa, as the reference scene), with or without its contact law and interaction.
+#include <string>
+
+namespace pellet::test {
+
+inline const std::string kGlass = R"(
+[[material]]
+name = "glass"
+youngs_modulus = 5e6
+poisson_ratio = 0.3
+density = 2330
+)";
+
+inline const std::string kGlassInContact = R"(
+[contact]
+law = "hertz_mindlin"
+)" + kGlass + R"(
+[[interaction]]
+materials = ["glass", "glass"]
+restitution = 0.1
+friction = 0.05
+)";
+
+} // namespace pellet::test
