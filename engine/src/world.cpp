@@ -173,7 +173,8 @@ struct CellGrid {
                 }
                 cells *= double(count[std::size_t(k)]);
             }
-            if (cells <= maxCells || size > 1e300) break;
+            const bool grows = !(periodic.axis[0] && periodic.axis[1] && periodic.axis[2]);
+            if (cells <= maxCells || !grows) break; // periodic axes keep whole cells of the cut-off
         }
         const std::size_t ncell = std::size_t(count[0] * count[1] * count[2]);
         cellOf.resize(n);

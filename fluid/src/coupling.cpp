@@ -208,7 +208,8 @@ public:
             mVoids->spreadLayers(mMeanDrag, mExchangedDrag);
         } else {
             mVoids->spread(mMeanDrag, mExchangedDrag);
-            if (P.hasImplicitForce()) mVoids->spread(std::span<const double>(P.implicitForce.coefficient), mCellK);
+            if (P.hasImplicitForce() && mModel->usesDragCoefficient())
+                mVoids->spread(std::span<const double>(P.implicitForce.coefficient), mCellK);
         }
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
@@ -226,7 +227,8 @@ public:
         t0 = Clock::now();
         ExchangeState exchange{&mEpsCurrent, &mEpsPrevious, nullptr, nullptr, nullptr};
         (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
-        if (!mModel->layered() && P.hasImplicitForce()) exchange.dragCoefficient = &mCellK;
+        if (!mModel->layered() && P.hasImplicitForce() && mModel->usesDragCoefficient())
+            exchange.dragCoefficient = &mCellK;
         const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval, exchange, mFields);
         mSeconds.model += since(t0);
         mSeconds.predictor += report.predictorSeconds;

@@ -62,6 +62,8 @@ public:
     /// and a viscous stress uniform over each layer; the coupling then filters both in 1D, which
     /// is exact and far cheaper (VoidFraction::spreadLayers).
     virtual bool layered() const { return false; }
+    /// Whether the model uses ExchangeState::dragCoefficient (spreading it costs a 3D filter).
+    virtual bool usesDragCoefficient() const { return false; }
     /// Sets the fields at time t (fluid at rest or the initial inflow).
     virtual void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) = 0;
     /// Advances the fluid from t to t + dt.

@@ -105,7 +105,7 @@ public:
         const double* y = N_VGetArrayPointer(mY);
         // Continuity: the largest |dj/dz + d eps/dt| over the inflow per unit length.
         double worst = 0.0;
-        for (int l = 0; l < L; ++l) worst = std::max(worst, std::abs(continuity(y, l)) * h);
+        for (int l = 0; l < L; ++l) worst = std::max(worst, std::abs(continuityAt(y, l, mTime)) * h);
         report.continuityResidual = worst / std::max(1e-30, std::abs(fluid.superficialVelocity(mTime)));
         report.superficialVelocity = fluid.superficialVelocity(mTime);
         // Inlet p': p'_0 extrapolated half a layer down (p' = 0 at the outlet).
@@ -147,11 +147,6 @@ private:
         return mSettings.voidFractionRate && mDt > 0.0 ? (mEpsLayer[std::size_t(l)] - mEpsOld[std::size_t(l)]) / mDt
                                                        : 0.0;
     }
-    double continuity(const double* y, int l) const
-    {
-        return (flux(y, l + 1, mTime) - flux(y, l, mTime)) / h + epsRate(l);
-    }
-
     /// Implicit: the acoustic coupling. dp_l = -c^2 (dj/dz)_l ; dj_k = -(eps_k/rho) dp/dz at face k.
     static int implicitRhs(sunrealtype t, N_Vector yv, N_Vector dv, void* self)
     {

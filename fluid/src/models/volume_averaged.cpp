@@ -54,6 +54,7 @@ public:
         SUNContext_Free(&mCtx);
     }
     std::string name() const override { return "volume_averaged"; }
+    bool usesDragCoefficient() const override { return mSettings.implicitDrag; }
 
     void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
     {
@@ -117,11 +118,13 @@ public:
         mDt = dt;
         for (std::size_t c = 0; c < n; ++c) mDrag[c] = (*ex.dragOnParticles)[c];
         // Implicit drag: its rate per cell, beta_c / (rho V_c) [1/s], about the step's start u^n.
-        mDragRate.assign(n, 0.0);
-        if (mSettings.implicitDrag && ex.dragCoefficient)
-            for (std::size_t c = 0; c < n; ++c)
-                mDragRate[c] = (*ex.dragCoefficient)[c] / (mFluid.density * grid.openVolume(c));
-        mVelocityAtStart = mU;
+        if (mSettings.implicitDrag) {
+            mDragRate.assign(n, 0.0);
+            if (ex.dragCoefficient)
+                for (std::size_t c = 0; c < n; ++c)
+                    mDragRate[c] = (*ex.dragCoefficient)[c] / (mFluid.density * grid.openVolume(c));
+            mVelocityAtStart = mU;
+        }
         mTime = t;
         mPressure->assemble(mEps); // eps changed
         rebuildViscous();
