@@ -81,11 +81,11 @@ CoefficientTable::CoefficientTable(const MaterialTable& materials, const Contact
             if (model.normal == NormalLaw::Linear) {
                 // Linear oscillator: c = 2 zeta sqrt(k m*) with zeta = -beta gives e exactly.
                 c.dampingFactor = -2.0 * beta;
-                c.tangentialDampingFactor = -2.0 * beta;
+                c.tangentialDampingFactor = -2.0 * beta * std::sqrt(model.linearTangentialRatio);
             } else {
                 c.dampingFactor = model.damping == NormalDamping::NonAttractive ? 2.0 * thorntonGamma(in.restitution)
                                                                                 : -hertzFactor * beta;
-                c.tangentialDampingFactor = -hertzFactor * beta;
+                c.tangentialDampingFactor = -hertzFactor * beta * std::sqrt(4.0 * c.gStar / c.eStar);
             }
             c.friction = in.friction;
             c.rollingFriction = in.rollingFriction;

@@ -314,7 +314,6 @@ void World::buildPairList()
 
     L.history.assign(np, {});
     L.force.assign(np, {});
-    L.torqueFirst.assign(np, {});
     L.torqueSecond.assign(np, {});
     L.overlap.assign(np, 0.0);
     L.normalForce.assign(np, 0.0);
@@ -345,14 +344,18 @@ void World::restoreHistory(const std::vector<SavedContact>& saved)
 
 namespace {
 
+/// Evaluates every listed pair. The first member's sums are accumulated here, pair by pair in
+/// list order, onto its body forces; the second member's share is left on the pair for the
+/// transposed gather (forces on j are then summed in the same order for any thread count).
 template <NormalLaw N, NormalDamping D, RollingLaw R>
-void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model,
-                double dt, const Periodic& periodic, std::atomic<bool>& passedThrough)
+void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model, double dt,
+                const Periodic& periodic, std::atomic<bool>& passedThrough)
 {
     const bool wraps = periodic.any();
     forEachIndex(P.size(), [&](std::size_t i) {
         const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.omega[i];
         const double ri = P.radius[i], mi = P.mass[i];
+        Vec3 fi = P.force[i], ti = P.torque[i];
         for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
             const std::uint32_t j = L.partner[p];
             const Vec3 d = wraps ? periodic.image(xi - P.position[j]) : xi - P.position[j];
@@ -362,7 +365,7 @@ void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coe
                 // Open contacts hold zeros; write only when one opens, to spare memory traffic.
                 if (L.overlap[p] != 0.0) {
                     L.history[p] = {};
-                    L.force[p] = L.torqueFirst[p] = L.torqueSecond[p] = {};
+                    L.force[p] = L.torqueSecond[p] = {};
                     L.overlap[p] = L.normalForce[p] = 0.0;
                 }
                 continue;
@@ -385,17 +388,22 @@ void pairKernel(const ParticleStore& P, PairList& L, const CoefficientTable& coe
             g.omegaRel = wi - wj;
             g.rEff = ri * rj / rsum;
             g.mEff = mi * mj / (mi + mj);
-            const double ii = 1.4 * mi * ri * ri, ij = 1.4 * mj * rj * rj;
-            g.rollInertia = ii * ij / (ii + ij);
+            if constexpr (R != RollingLaw::None) {
+                const double ii = 1.4 * mi * ri * ri, ij = 1.4 * mj * rj * rj;
+                g.rollInertia = ii * ij / (ii + ij);
+            }
             const ContactForce f =
                 evaluateContact<N, D, R>(model, coeff(P.material[i], P.material[j]), g, L.history[p], dt);
             const Vec3 nxf = cross(n, f.force);
+            fi += f.force;
+            ti += -ai * nxf + f.rollingTorque;
             L.force[p] = f.force;
-            L.torqueFirst[p] = -ai * nxf + f.rollingTorque;
             L.torqueSecond[p] = -aj * nxf - f.rollingTorque;
             L.overlap[p] = delta;
             L.normalForce[p] = f.normalForce;
         }
+        P.force[i] = fi;
+        P.torque[i] = ti;
     });
 }
 
@@ -510,10 +518,6 @@ void World::computeForces()
     });
     forEachIndex(n, [&](std::size_t i) {
         Vec3 f = particles.force[i], t = particles.torque[i];
-        for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p) {
-            f += mPairs.force[p];
-            t += mPairs.torqueFirst[p];
-        }
         for (std::uint32_t q = mPairs.revOffset[i]; q < mPairs.revOffset[i + 1]; ++q) {
             const std::uint32_t p = mPairs.revPair[q];
             f -= mPairs.force[p];

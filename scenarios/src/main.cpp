@@ -406,7 +406,8 @@ int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int
             std::cout << " ns_" << Profile::phaseName(p) << "=" << 1e9 * r.profile.seconds[std::size_t(p)] / ps;
         std::cout << " ns_total=" << 1e9 * r.loopSeconds / ps << " peak_mem_MB=" << double(u.ru_maxrss) / 1024.0
                   << " neighbor_builds=" << r.neighborBuilds << " contacts_final=" << r.finalTouchingPairs
-                  << " ke_final=" << r.finalKineticEnergy << " hash=" << hex(r.stateHash) << std::endl;
+                  << " pairs_listed_final=" << r.finalListedPairs << " ke_final=" << r.finalKineticEnergy
+                  << " hash=" << hex(r.stateHash) << std::endl;
         if (r.fluid) printFluidBench(*r.fluid);
     }
     return 0;

@@ -91,6 +91,7 @@ BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t ste
     r.profile = w.profile;
     r.neighborBuilds = w.profile.neighborBuilds;
     r.finalTouchingPairs = w.touchingPairs();
+    r.finalListedPairs = w.pairs().pairCount();
     r.meanTouchingPairs = 0.5 * double(touchingBefore + r.finalTouchingPairs);
     r.finalKineticEnergy = w.kineticEnergy();
     r.stateHash = w.stateHash();

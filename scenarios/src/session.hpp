@@ -9,7 +9,6 @@
 
 #include <filesystem>
 #include <optional>
-#include <optional>
 
 namespace pellet {
 
@@ -38,6 +37,7 @@ struct BenchResult {
     double loopSeconds = 0.0;       ///< the step loop only (set-up and the initial forces excluded)
     double meanTouchingPairs = 0.0; ///< particle-particle, mean of the first and last step
     std::size_t finalTouchingPairs = 0;
+    std::size_t finalListedPairs = 0; ///< pairs on the neighbour list at the end (touching or within the skin)
     double finalKineticEnergy = 0.0;
     std::uint64_t neighborBuilds = 0;
     Profile profile; ///< of the loop

@@ -35,10 +35,12 @@ struct ContactModel {
 
 /// Coefficients of one pair of materials, derived once from the table.
 struct PairCoefficients {
-    double eStar = 0.0;                   ///< effective Young's modulus E* [Pa]
-    double gStar = 0.0;                   ///< effective shear modulus G* [Pa]
-    double dampingFactor = 0.0;           ///< c_n / sqrt(k m*): see CoefficientTable
-    double tangentialDampingFactor = 0.0; ///< c_t / sqrt(k_t m*)
+    double eStar = 0.0;         ///< effective Young's modulus E* [Pa]
+    double gStar = 0.0;         ///< effective shear modulus G* [Pa]
+    double dampingFactor = 0.0; ///< c_n / sqrt(k m*): see CoefficientTable
+    /// c_t / sqrt(k_n m*): the tangential dashpot's c_t / sqrt(k_t m*) times sqrt(k_t / k_n), a
+    /// constant of the law (Hertz 4 G* / E*), so that one square root serves both dashpots.
+    double tangentialDampingFactor = 0.0;
     double friction = 0.0;
     double rollingFriction = 0.0;
 };
@@ -62,13 +64,13 @@ private:
 
 /// One contact as a law sees it.
 struct ContactGeometry {
-    double overlap;     ///< delta > 0 [m]
-    Vec3 normal;        ///< unit normal, from j (or the wall) towards i
-    Vec3 vRel;          ///< velocity of i's contact point relative to j's [m/s]
-    Vec3 omegaRel;      ///< omega_i - omega_j [rad/s]
-    double rEff;        ///< R* [m]
-    double mEff;        ///< m* [kg]
-    double rollInertia; ///< inertia about the contact point, in series [kg m^2]
+    double overlap;           ///< delta > 0 [m]
+    Vec3 normal;              ///< unit normal, from j (or the wall) towards i
+    Vec3 vRel;                ///< velocity of i's contact point relative to j's [m/s]
+    Vec3 omegaRel;            ///< omega_i - omega_j [rad/s]
+    double rEff;              ///< R* [m]
+    double mEff;              ///< m* [kg]
+    double rollInertia = 0.0; ///< inertia about the contact point, in series [kg m^2]
 };
 
 /// What a contact remembers between steps (zero when it is made).
@@ -109,16 +111,19 @@ inline ContactForce evaluateContact(const ContactModel& model, const PairCoeffic
     double normalStiffness; // dF_n/d(delta): the tangent stiffness, used for damping and rolling
     double kt;
     double fn;
+    double rootKM; // sqrt(k_n m*), the scale of both dashpots
     if constexpr (N == NormalLaw::Hertz) {
         const double sqrtRd = std::sqrt(g.rEff * g.overlap);
         normalStiffness = 2.0 * c.eStar * sqrtRd;
         kt = 8.0 * c.gStar * sqrtRd;
         const double elastic = (2.0 / 3.0) * normalStiffness * g.overlap;
-        fn = elastic - c.dampingFactor * std::sqrt(normalStiffness * g.mEff) * vn;
+        rootKM = std::sqrt(normalStiffness * g.mEff);
+        fn = elastic - c.dampingFactor * rootKM * vn;
     } else {
         normalStiffness = model.linearStiffness;
         kt = model.linearTangentialRatio * model.linearStiffness;
-        fn = normalStiffness * g.overlap - c.dampingFactor * std::sqrt(normalStiffness * g.mEff) * vn;
+        rootKM = std::sqrt(normalStiffness * g.mEff);
+        fn = normalStiffness * g.overlap - c.dampingFactor * rootKM * vn;
     }
     if constexpr (D == NormalDamping::NonAttractive) fn = std::max(fn, 0.0);
 
@@ -141,7 +146,7 @@ inline ContactForce evaluateContact(const ContactModel& model, const PairCoeffic
         ft *= ratio;
         h.tangential *= ratio;
     } else {
-        ft -= c.tangentialDampingFactor * std::sqrt(kt * g.mEff) * vt;
+        ft -= c.tangentialDampingFactor * rootKM * vt;
         const double total2 = norm2(ft);
         if (total2 > ftMax * ftMax) ft *= ftMax / std::sqrt(total2);
     }

@@ -4,9 +4,10 @@
 ///
 /// Pairs are stored once (half list), grouped by their first particle i (CSR: pairs of i are
 /// offset[i] .. offset[i+1], partner j > i by index). Each step the contact kernel evaluates
-/// every pair in parallel and stores the pair's force and the two torques in per-pair
-/// columns; a second parallel pass sums, for each particle, its pairs as first member and
-/// (through the transposed index) as second member, always in the same order. No particle is
+/// the pairs of each first member in parallel, sums them onto that particle in list order and
+/// stores the force and the second member's torque per pair; a second parallel pass sums, for
+/// each particle, its pairs as second member (through the transposed index), always in the
+/// same order. No particle is
 /// written by two threads and the sum order never depends on scheduling, so the result is
 /// bitwise identical for any thread count, without atomics.
 ///
@@ -40,9 +41,8 @@ struct PairList {
     // State carried by each pair.
     std::vector<ContactHistory> history;
     // Results of the last force evaluation.
-    std::vector<Vec3> force;       ///< on the first member [N]
-    std::vector<Vec3> torqueFirst; ///< [N m]
-    std::vector<Vec3> torqueSecond;
+    std::vector<Vec3> force;         ///< on the first member [N]
+    std::vector<Vec3> torqueSecond;  ///< on the second member [N m] (the first's is summed at once)
     std::vector<double> overlap;     ///< delta [m]; <= 0 when not touching
     std::vector<double> normalForce; ///< signed F_n [N], 0 when not touching
 
