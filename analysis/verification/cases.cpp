@@ -546,7 +546,7 @@ Results janssen(bool quick)
     if (quick) return r;
     const double D = 0.010, muWall = 0.5;
     Curve c{"janssen", "fill height H [m]", "bottom load / weight", {}, {}, {}};
-    std::vector<double> K, load;
+    std::vector<double> K, load, weights;
     for (int n : {1000, 2000, 3000}) {
         // Settle (first stage), then lower the bottom (second stage) and average its load over the
         // last 40 % of the lowering, when the bed slides steadily along the whole wall.
@@ -579,6 +579,7 @@ Results janssen(bool quick)
         }
         K.push_back(D / (4.0 * muWall * lo));
         load.push_back(b.bottomLoad);
+        weights.push_back(weight);
         c.x.push_back(H);
         c.measured.push_back(f);
     }
@@ -587,9 +588,14 @@ Results janssen(bool quick)
     const double lambda = D / (4.0 * muWall * mean);
     for (double H : c.x) c.expected.push_back((lambda / H) * (1.0 - std::exp(-H / lambda)));
     r.curves.push_back(c);
-    // Saturation: each added 1000 spheres add less to the bottom load than the previous ones.
-    r.checks.push_back(atLeast("Janssen, D = 10 d, mu = 0.5", "load added by 1000 -> 2000 over 2000 -> 3000", 1.0,
-                               (load[1] - load[0]) / (load[2] - load[1]), "saturation, verification.md 1.7"));
+    // Saturation: the wall carries most of the weight of the spheres added above the first 1000
+    // (Janssen with the fitted K: 90 %; a column without wall friction: 0). Differences of the
+    // two increments would not do: the one from 2000 to 3000 is about 1 % of the weight, below
+    // the run-to-run spread of the loads.
+    r.checks.push_back(atLeast("Janssen, D = 10 d, mu = 0.5",
+                               "share of the weight added from 1000 to 3000 spheres carried by the wall", 0.75,
+                               1.0 - (load[2] - load[0]) / (weights[2] - weights[0]),
+                               "saturation of the base load, verification.md 1.7"));
     for (std::size_t k = 0; k < K.size(); ++k)
         // One K describes all fills: each within 20 % of the mean (the DEM tube is only 10 d wide).
         r.checks.push_back(rel("Janssen, D = 10 d, mu = 0.5, N = " + std::to_string(1000 * (k + 1)), "fitted K", mean,
