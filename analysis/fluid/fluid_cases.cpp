@@ -56,6 +56,7 @@ std::string variantScene(const BedVariant& v)
     replace(t, "model = \"plug\"", "model = \"" + v.model + "\"");
     setFluidKey(t, "deposit", "\"" + v.deposit + "\"");
     setFluidKey(t, "force_update", "\"" + v.forceUpdate + "\"");
+    setFluidKey(t, "overlap", v.overlap ? "true" : "false");
     replace(t, "drag = \"gidaspow\"",
             "drag = \"" + v.drag + "\"" + (v.filterLength > 0.0 ? "\nfilter_length = " + number(v.filterLength) : ""));
     replace(t, "seed = 20261212", "seed = " + std::to_string(v.seed));
@@ -137,6 +138,7 @@ BedResult runBed(const BedVariant& v)
         if (w.particles.position[i].z + rr > 0.45 - 2.0 * rr) ++r.aboveOutlet;
     }
     if (r.height > 0.0) r.bedVoidFraction = 1.0 - solid / (area * r.height);
+    r.stateHash = w.stateHash();
     return r;
 }
 

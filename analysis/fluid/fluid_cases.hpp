@@ -18,6 +18,7 @@ struct BedVariant {
     std::string model = "plug";
     std::string deposit = "divided";
     std::string forceUpdate = "every_step";
+    bool overlap = false; ///< the fluid step solved while the DEM advances the next interval
     long seed = 20261212; ///< of the random insertion
     std::string drag = "gidaspow";
     double filterLength = 0.0;                   ///< [m], 0: the default (one diameter)
@@ -42,6 +43,7 @@ struct BedResult {
     double simulated = 0.0;
     /// Mean void fraction of the bed, 1 - N V_p / (A H) with H the mean max(z + r).
     double bedVoidFraction = 0.0;
+    std::uint64_t stateHash = 0; ///< of the particles at the end
 };
 
 BedResult runBed(const BedVariant& v);

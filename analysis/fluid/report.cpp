@@ -142,29 +142,35 @@ int main(int argc, char** argv)
        << "insertion seed: the spread of 8-s means between two equivalent runs, against which the\n"
        << "knobs' effects are to be read. `deposit`: exact sphere-cell overlaps or 29 sub-volumes;\n"
        << "`force_update`: fields sampled every DEM step, or at fluid steps only and held (the drag\n"
-       << "stays implicit in v); k: DEM steps per fluid step. Their speed: analysis/bench/results/.\n\n"
-       << "| deposit | force_update | k | seed | H [cm] | sd [cm] | dp A / W' |\n"
-       << "|---|---|---|---|---|---|---|\n";
+       << "stays implicit in v); k: DEM steps per fluid step; `overlap`: each fluid step solved while\n"
+       << "the DEM advances the next interval (fields one interval older). Their speed:\n"
+       << "analysis/bench/results/.\n\n"
+       << "| deposit | force_update | k | overlap | seed | H [cm] | sd [cm] | dp A / W' |\n"
+       << "|---|---|---|---|---|---|---|---|\n";
     struct Knobs {
         const char* deposit;
         const char* forceUpdate;
         int k;
         long seed;
+        bool overlap = false;
     };
-    for (const Knobs& kn : {Knobs{"exact", "every_step", 50, 20261212}, Knobs{"divided", "every_step", 50, 20261212},
-                            Knobs{"exact", "fluid_step", 50, 20261212}, Knobs{"divided", "fluid_step", 50, 20261212},
-                            Knobs{"divided", "fluid_step", 100, 20261212},
-                            Knobs{"divided", "fluid_step", 200, 20261212}, Knobs{"exact", "every_step", 50, 7}}) {
+    for (const Knobs& kn :
+         {Knobs{"exact", "every_step", 50, 20261212}, Knobs{"divided", "every_step", 50, 20261212},
+          Knobs{"exact", "fluid_step", 50, 20261212}, Knobs{"divided", "fluid_step", 50, 20261212},
+          Knobs{"divided", "fluid_step", 100, 20261212}, Knobs{"divided", "fluid_step", 200, 20261212},
+          Knobs{"divided", "fluid_step", 50, 20261212, true}, Knobs{"exact", "every_step", 50, 7}}) {
         BedVariant v;
         v.deposit = kn.deposit;
         v.forceUpdate = kn.forceUpdate;
         v.couplingInterval = kn.k;
         v.seed = kn.seed;
+        v.overlap = kn.overlap;
         v.settle = 1.0, v.ramp = 0.8, v.hold = 10.0, v.averageOver = 8.0;
         const BedResult r = runBed(v);
-        md << std::setprecision(3) << "| " << kn.deposit << " | " << kn.forceUpdate << " | " << kn.k << " | " << kn.seed
-           << " | " << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | "
-           << r.heightSpread * 100 << " | " << r.pressureRatio << " |\n";
+        md << std::setprecision(3) << "| " << kn.deposit << " | " << kn.forceUpdate << " | " << kn.k << " | "
+           << (kn.overlap ? "yes" : "no") << " | " << kn.seed << " | "
+           << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | " << r.heightSpread * 100
+           << " | " << r.pressureRatio << " |\n";
         std::cerr << kn.deposit << " " << kn.forceUpdate << " " << kn.k << ": H " << r.height << "\n";
     }
     std::ofstream out(argv[1]);

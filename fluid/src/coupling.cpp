@@ -2,7 +2,8 @@
 // fluid's forces: drag (semi-implicit, through the store's implicit force), pressure gradient
 // and viscous stress, and the added mass through an effective mass. Every k steps it hands
 // the particles' drag impulses to the fluid through the void-fraction weights, maps the void
-// fraction again and advances the fluid model.
+// fraction again and advances the fluid model; with `overlap`, that fluid step runs on a
+// second thread while the DEM advances the next interval (docs/fluid.md, "Overlapped fluid steps").
 #include "pellet/fluid/register.hpp"
 
 #include "interpolate.hpp"
@@ -15,9 +16,16 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <exception>
+#include <functional>
 #include <iostream>
+#include <mutex>
 #include <numbers>
 #include <optional>
+#include <thread>
+
+#include <tbb/global_control.h>
 
 namespace pellet::fluid {
 
@@ -46,10 +54,68 @@ struct CouplingSettings {
     /// velocity and the explicit forces for the k DEM steps between (as CFDEM couples); the
     /// drag stays implicit in each step's particle velocity.
     bool holdBetweenFluidSteps = false;
+    /// Solve each fluid step while the DEM advances the next interval; the particles then see
+    /// fields one interval older (the same results on one core, where it runs in turn).
+    bool overlap = false;
 };
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// One background thread that runs one job at a time; wait() returns when it is done and
+/// rethrows what it threw.
+class Worker {
+public:
+    Worker() : mThread([this] { loop(); }) {}
+    ~Worker()
+    {
+        {
+            std::lock_guard lock(mMutex);
+            mStop = true;
+        }
+        mWake.notify_all();
+        mThread.join();
+    }
+    void start(std::function<void()> job)
+    {
+        {
+            std::lock_guard lock(mMutex);
+            mJob = std::move(job);
+        }
+        mWake.notify_all();
+    }
+    void wait()
+    {
+        std::unique_lock lock(mMutex);
+        mDone.wait(lock, [this] { return !mJob; });
+        if (mError) std::rethrow_exception(std::exchange(mError, nullptr));
+    }
+
+private:
+    void loop()
+    {
+        std::unique_lock lock(mMutex);
+        for (;;) {
+            mWake.wait(lock, [this] { return mStop || mJob; });
+            if (mStop) return;
+            lock.unlock();
+            try {
+                mJob();
+            } catch (...) {
+                mError = std::current_exception();
+            }
+            lock.lock();
+            mJob = nullptr;
+            mDone.notify_all();
+        }
+    }
+    std::mutex mMutex;
+    std::condition_variable mWake, mDone;
+    std::function<void()> mJob;
+    std::exception_ptr mError;
+    bool mStop = false;
+    std::thread mThread;
+};
 
 class FluidCoupling final : public Plugin, public FluidView {
 public:
@@ -60,10 +126,19 @@ public:
     std::string_view name() const override { return "fluid"; }
     const Grid& grid() const override { return *mGrid; }
     const std::vector<double>& voidFraction() const override { return mEpsCurrent; }
-    const std::vector<Vec3>& velocity() const override { return mFields.velocity; }
-    const std::vector<Vec3>& pressureGradient() const override { return mFields.pressureGradient; }
+    const std::vector<Vec3>& velocity() const override
+    {
+        settle();
+        return mFields.velocity;
+    }
+    const std::vector<Vec3>& pressureGradient() const override
+    {
+        settle();
+        return mFields.pressureGradient;
+    }
     FluidTimings timings() const override
     {
+        settle();
         FluidTimings t;
         t.deposit = mVoids->depositSeconds();
         t.filter = mVoids->filterSeconds();
@@ -81,6 +156,7 @@ public:
     ForcePhase forcePhase() const override { return ForcePhase::AfterContacts; }
     std::optional<PointFields> pointFields() const override
     {
+        settle(); // the cells' fields are the newest solved (in overlap, one interval ahead of the particles')
         PointFields f;
         f.points = &mCellCenters;
         f.pointVolume = &mCellVolumes;
@@ -119,8 +195,13 @@ public:
         mVoids->map(P.position, P.radius);
         mEpsPrevious = mEpsCurrent = mVoids->voidFraction();
         mModel->initialize(*mGrid, mFluid, w.time, mFields);
-        prepareSampling();
+        prepareSampling(mSampledPressureGradient, mSampledViscousStress);
+        mStepEpsCurrent = mEpsCurrent;
+        if (mSettings.overlap) mFluidVelocity = mFields.velocity;
         mLastFluidStep = w.step;
+        // On one core the overlapped step runs in turn: the same results, no thread.
+        if (mSettings.overlap && tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1)
+            mWorker.emplace();
         publish(w, ModelReport{0.0, mFluid.superficialVelocity(w.time), 0});
     }
 
@@ -163,7 +244,7 @@ public:
                 continue;
             }
             const double eps = (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * sample(s, mEpsCurrent);
-            const Vec3 u = sample(s, mFields.velocity);
+            const Vec3 u = sample(s, mSettings.overlap ? mFluidVelocity : mFields.velocity);
             mEpsP[i] = eps;
             mRe[i] = std::max(1e-12, mFluid.density * mD[i] * eps * norm(u - P.velocity[i]) / mFluid.viscosity);
             mSlipTarget[i] = u;
@@ -192,60 +273,117 @@ public:
     void afterStep(World& w) override
     {
         if (w.step - mLastFluidStep < std::uint64_t(mSettings.interval)) return;
-        auto& P = w.particles;
         const double interval = double(w.step - mLastFluidStep) * w.settings.dt;
-        auto t0 = Clock::now();
-        const double filterBefore = mVoids->filterSeconds();
-        // The drag the fluid gave each particle over the interval, spread with the weights of
-        // the last map: the cells' sum is the particles' sum, to round-off.
+        mLastFluidStep = w.step;
+        if (mSettings.overlap && mStepPending) installFluidStep(w); // the step solved over the last interval
+        captureFluidStep(w, interval);
+        if (!mSettings.overlap) {
+            solveFluidStep();
+            installFluidStep(w);
+        } else if (mWorker) {
+            mWorker->start([this] { solveFluidStep(); });
+        } else {
+            solveFluidStep();
+        }
+        mStepPending = true;
+    }
+
+    void finish(World& w, RunStatus status) override
+    {
+        settle();
+        if (mStepPending && status == RunStatus::Completed) installFluidStep(w);
+        reportTimings(w);
+    }
+
+private:
+    static double volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
+
+    /// What a fluid step needs from the particles, copied so that the DEM may go on: the drag
+    /// the fluid gave each over the interval, their positions and radii.
+    void captureFluidStep(World& w, double interval)
+    {
+        auto& P = w.particles;
+        mStepInterval = interval;
+        mStepTime = w.time;
         mMeanDrag.assign(P.size(), Vec3{});
         if (P.hasImplicitForce())
             for (std::size_t i = 0; i < P.size(); ++i) {
                 mMeanDrag[i] = (1.0 / interval) * P.implicitForce.impulse[i];
                 P.implicitForce.impulse[i] = {};
             }
+        const bool spreadK = P.hasImplicitForce() && !mModel->layered() && mModel->usesDragCoefficient();
+        mStepDragCoefficient.assign(spreadK ? P.implicitForce.coefficient.begin() : P.implicitForce.coefficient.end(),
+                                    P.implicitForce.coefficient.end());
+        mStepPositions = P.position;
+        mStepRadii = P.radius;
+    }
+
+    /// The fluid step from the captured particles: the drag spread with the weights of the last
+    /// map (the cells' sum is the particles' sum, to round-off), the void fraction mapped again,
+    /// the model advanced over the interval, the fields prepared for sampling. Touches only the
+    /// fluid's own state, never the World.
+    void solveFluidStep()
+    {
+        auto t0 = Clock::now();
+        const double filterBefore = mVoids->filterSeconds();
         if (mModel->layered()) {
             mVoids->spreadLayers(mMeanDrag, mExchangedDrag);
         } else {
             mVoids->spread(mMeanDrag, mExchangedDrag);
-            if (P.hasImplicitForce() && mModel->usesDragCoefficient())
-                mVoids->spread(std::span<const double>(P.implicitForce.coefficient), mCellK);
+            if (!mStepDragCoefficient.empty()) mVoids->spread(std::span<const double>(mStepDragCoefficient), mCellK);
         }
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
-        mVoids->map(P.position, P.radius); // timed inside: deposit and filter
-        mEpsPrevious.swap(mEpsCurrent);
-        mEpsCurrent = mVoids->voidFraction();
-        if (mVoids->clippedCells() > 0) {
-            ++mClipEvents;
-            if (mClipEvents == 1 || mClipEvents % 1000 == 0)
-                std::cerr << "warning: [fluid] t = " << w.time << " s: " << mVoids->clippedCells()
-                          << " cells below min_void_fraction = " << mSettings.voids.minVoidFraction << " were clipped ("
-                          << mClipEvents << " fluid steps so far)\n";
-        }
+        mVoids->map(mStepPositions, mStepRadii); // timed inside: deposit and filter
+        mStepEpsPrevious.swap(mStepEpsCurrent);
+        mStepEpsCurrent = mVoids->voidFraction();
+        mStepClipped = mVoids->clippedCells();
 
         t0 = Clock::now();
-        ExchangeState exchange{&mEpsCurrent, &mEpsPrevious, nullptr, nullptr, nullptr};
+        ExchangeState exchange{&mStepEpsCurrent, &mStepEpsPrevious, nullptr, nullptr, nullptr};
         (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
-        if (!mModel->layered() && P.hasImplicitForce() && mModel->usesDragCoefficient())
-            exchange.dragCoefficient = &mCellK;
-        const ModelReport report = mModel->advance(*mGrid, mFluid, w.time - interval, interval, exchange, mFields);
+        if (!mStepDragCoefficient.empty()) exchange.dragCoefficient = &mCellK;
+        mStepReport = mModel->advance(*mGrid, mFluid, mStepTime - mStepInterval, mStepInterval, exchange, mFields);
         mSeconds.model += since(t0);
-        mSeconds.predictor += report.predictorSeconds;
-        mSeconds.pressure += report.pressureSeconds;
+        mSeconds.predictor += mStepReport.predictorSeconds;
+        mSeconds.pressure += mStepReport.pressureSeconds;
         if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
             for (std::size_t c = 0; c < mGrid->size(); ++c)
                 if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
                     throw StepFailure("the " + mModel->name() + " fluid model produced a non-finite field in cell " +
                                       std::to_string(c) + " at z = " + std::to_string(mGrid->center(c).z) + " m");
-        prepareSampling();
-        mLastFluidStep = w.step;
-        mResample = true;
-        ++mFluidSteps;
-        publish(w, report);
+        prepareSampling(mStepSampledPressureGradient, mStepSampledViscousStress);
     }
 
-    void finish(World& w, RunStatus) override
+    /// The solved step becomes what the particles sample (rethrows the step's failure).
+    void installFluidStep(World& w)
+    {
+        settle();
+        mStepPending = false;
+        mEpsPrevious.swap(mEpsCurrent);
+        mEpsCurrent = mStepEpsCurrent;
+        mSampledPressureGradient.swap(mStepSampledPressureGradient);
+        mSampledViscousStress.swap(mStepSampledViscousStress);
+        if (mSettings.overlap) mFluidVelocity = mFields.velocity; // the next step will change mFields
+        if (mStepClipped > 0) {
+            ++mClipEvents;
+            if (mClipEvents == 1 || mClipEvents % 1000 == 0)
+                std::cerr << "warning: [fluid] t = " << w.time << " s: " << mStepClipped
+                          << " cells below min_void_fraction = " << mSettings.voids.minVoidFraction << " were clipped ("
+                          << mClipEvents << " fluid steps so far)\n";
+        }
+        mResample = true;
+        ++mFluidSteps;
+        publish(w, mStepReport);
+    }
+
+    /// Waits for a fluid step running on the worker.
+    void settle() const
+    {
+        if (mWorker) mWorker->wait();
+    }
+
+    void reportTimings(World& w) const
     {
         if (mFluidSteps == 0) return;
         const FluidTimings t = timings();
@@ -254,9 +392,6 @@ public:
             {"predictor", t.predictor}, {"pressure", t.pressure}, {"interpolation", t.interpolation}};
         for (const auto& [name, seconds] : phases) w.probes[std::string("fluid/seconds_") + name] = seconds;
     }
-
-private:
-    static double volume(double r) { return 4.0 / 3.0 * std::numbers::pi * r * r * r; }
 
     /// A periodic scene makes the fluid's box periodic along the same axes: the box must be the
     /// periodic box there, and only the plug model (no inlet, outlet or walls to speak of) runs
@@ -281,15 +416,15 @@ private:
     /// The fields whose forces the fluid's equations balance through eps (pressure gradient,
     /// viscous stress) are sampled through the adjoint of the deposit, so that the particles'
     /// share and the fluid's add up (docs/fluid.md, "Coupling").
-    void prepareSampling()
+    void prepareSampling(std::vector<Vec3>& pressureGradient, std::vector<Vec3>& viscousStress)
     {
         auto t0 = Clock::now();
         const double filterBefore = mVoids->filterSeconds();
-        adjoint(mFields.pressureGradient, mSampledPressureGradient);
+        adjoint(mFields.pressureGradient, pressureGradient);
         if (mSettings.forces.viscousStress && hasNonZero(mFields.viscousStress))
-            adjoint(mFields.viscousStress, mSampledViscousStress);
+            adjoint(mFields.viscousStress, viscousStress);
         else
-            mSampledViscousStress.assign(mGrid->size(), Vec3{});
+            viscousStress.assign(mGrid->size(), Vec3{});
         mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
     }
     /// A layered model's fields are uniform over each layer: their adjoint is the 1D filter.
@@ -352,6 +487,14 @@ private:
     std::vector<double> mEpsP, mRe, mD, mFhat;
     std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag, mLayerField, mSampledPressureGradient,
         mSampledViscousStress;
+    // The fluid step being solved: its inputs, captured from the particles, and its results.
+    double mStepInterval = 0.0, mStepTime = 0.0;
+    std::vector<Vec3> mStepPositions, mStepSampledPressureGradient, mStepSampledViscousStress;
+    std::vector<double> mStepRadii, mStepDragCoefficient, mStepEpsPrevious, mStepEpsCurrent;
+    std::size_t mStepClipped = 0;
+    ModelReport mStepReport;
+    bool mStepPending = false;
+    std::vector<Vec3> mFluidVelocity; ///< overlap: the fluid velocity the particles sample
     std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
     std::uint64_t mDemSteps = 0;
     std::size_t mParticles = 0;
@@ -360,6 +503,7 @@ private:
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
     } mSeconds;
+    mutable std::optional<Worker> mWorker; ///< last: its thread stops before the state it uses goes
 };
 
 ParamSpec optional(ParamSpec p)
@@ -424,6 +568,11 @@ std::vector<ParamSpec> couplingParams()
                     "\"fluid_step\": at fluid steps only, the forces then held (drag still implicit in v; faster, "
                     "docs/fluid.md gives the cost in accuracy)",
                     "every_step", {"every_step", "fluid_step"}),
+        boolParam("overlap",
+                  "solve each fluid step on a second thread while the DEM advances the next interval; the "
+                  "particles then see fields one coupling interval older (the same results on one core; "
+                  "docs/fluid.md gives the cost in accuracy)",
+                  false),
         forcesParam(),
         realParam("added_mass_coefficient", "-", "C_a of the added mass C_a rho_f V_p", 0.5, 0.0, 10.0),
     };
@@ -512,6 +661,7 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
     s.voids.minVoidFraction = p.real("min_void_fraction");
     s.interval = int(p.integer("coupling_interval"));
     s.holdBetweenFluidSteps = p.string("force_update") == "fluid_step";
+    s.overlap = p.flag("overlap");
     s.addedMassCoefficient = p.real("added_mass_coefficient");
     s.forces = {false, false, false, false};
     for (const auto& f : p.get<std::vector<std::string>>("forces")) {

@@ -9,6 +9,8 @@
 #include "session.hpp"
 #include "support.hpp"
 
+#include <tbb/global_control.h>
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -80,6 +82,28 @@ TEST(FluidCoupling, FluidizedBedPressureDropCarriesTheBuoyantWeight)
     EXPECT_NEAR(r.pressureRatio, 1.0, 0.01);
     EXPECT_LT(r.bottomSupport, 0.01) << "the bed rests on the bottom: not fluidized";
     EXPECT_LT(r.maxExchangeMismatch, 1e-12);
+}
+
+TEST(FluidCoupling, OverlappedFluidStepsKeepTheBalanceAndDoNotDependOnTheThreads)
+{
+    // overlap: each fluid step is solved while the DEM advances the next interval, so the
+    // particles see fields one interval older; the momentum balance (§2.2) and the exchange's
+    // cancellation must survive that, and the result must be the same whether a second core
+    // solves the step or the one core does it in turn.
+    fluidcases::BedVariant v;
+    v.label = "bed_overlap";
+    v.forceUpdate = "fluid_step";
+    v.overlap = true;
+    auto runWith = [&](std::size_t threads) {
+        tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+        return fluidcases::runBed(v);
+    };
+    const auto one = runWith(1), two = runWith(2);
+    ASSERT_TRUE(one.completed) << one.failure;
+    EXPECT_NEAR(one.pressureRatio, 1.0, 0.01);
+    EXPECT_LT(one.bottomSupport, 0.01) << "the bed rests on the bottom: not fluidized";
+    EXPECT_LT(one.maxExchangeMismatch, 1e-12);
+    EXPECT_EQ(one.stateHash, two.stateHash);
 }
 
 namespace {
