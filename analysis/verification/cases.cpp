@@ -588,14 +588,17 @@ Results janssen(bool quick)
     const double lambda = D / (4.0 * muWall * mean);
     for (double H : c.x) c.expected.push_back((lambda / H) * (1.0 - std::exp(-H / lambda)));
     r.curves.push_back(c);
-    // Saturation: the wall carries most of the weight of the spheres added above the first 1000
-    // (Janssen with the fitted K: 90 %; a column without wall friction: 0). Differences of the
-    // two increments would not do: the one from 2000 to 3000 is about 1 % of the weight, below
-    // the run-to-run spread of the loads.
-    r.checks.push_back(atLeast("Janssen, D = 10 d, mu = 0.5",
-                               "share of the weight added from 1000 to 3000 spheres carried by the wall", 0.75,
-                               1.0 - (load[2] - load[0]) / (weights[2] - weights[0]),
-                               "saturation of the base load, verification.md 1.7"));
+    // Saturation: the share of the weight added from 1000 to 3000 spheres that the wall carries
+    // (a column without wall friction: 0), against Janssen's with the fitted K. The tolerance is
+    // what the 20 % allowed on K (below) moves it by. The ratio of the two increments would not
+    // do: the one from 2000 to 3000 is about 1 % of the weight, below the loads' run-to-run spread.
+    auto wallShare = [&](const std::vector<double>& f) {
+        return 1.0 - (weights[2] * f[2] - weights[0] * f[0]) / (weights[2] - weights[0]);
+    };
+    r.checks.push_back(abs("Janssen, D = 10 d, mu = 0.5",
+                           "share of the weight added from 1000 to 3000 spheres carried by the wall",
+                           wallShare(c.expected), wallShare(c.measured), 0.05,
+                           "saturation of the base load, verification.md 1.7 (Janssen with the fitted K)"));
     for (std::size_t k = 0; k < K.size(); ++k)
         // One K describes all fills: each within 20 % of the mean (the DEM tube is only 10 d wide).
         r.checks.push_back(rel("Janssen, D = 10 d, mu = 0.5, N = " + std::to_string(1000 * (k + 1)), "fitted K", mean,

@@ -125,7 +125,13 @@ public:
     }
     std::string_view name() const override { return "fluid"; }
     const Grid& grid() const override { return *mGrid; }
-    const std::vector<double>& voidFraction() const override { return mEpsCurrent; }
+    // The view and the output show the newest solved fluid step, its void fraction with its
+    // fields (with overlap, one interval ahead of what the particles sample).
+    const std::vector<double>& voidFraction() const override
+    {
+        settle();
+        return mStepEpsCurrent;
+    }
     const std::vector<Vec3>& velocity() const override
     {
         settle();
@@ -156,11 +162,11 @@ public:
     ForcePhase forcePhase() const override { return ForcePhase::AfterContacts; }
     std::optional<PointFields> pointFields() const override
     {
-        settle(); // the cells' fields are the newest solved (in overlap, one interval ahead of the particles')
+        settle();
         PointFields f;
         f.points = &mCellCenters;
         f.pointVolume = &mCellVolumes;
-        f.scalars = {{"void_fraction", &mEpsCurrent}};
+        f.scalars = {{"void_fraction", &mStepEpsCurrent}};
         if (!mFields.turbulentKineticEnergy.empty())
             f.scalars.insert(f.scalars.end(), {{"turbulent_kinetic_energy", &mFields.turbulentKineticEnergy},
                                                {"dissipation_rate", &mFields.dissipationRate}});
@@ -236,6 +242,7 @@ public:
         }
         mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
         mSlipTarget.resize(n);
+        const std::vector<Vec3>& fluidVelocity = mSettings.overlap ? mFluidVelocity : mFields.velocity;
         for (std::size_t i = 0; i < n; ++i) {
             const Stencil s = trilinear(*mGrid, P.position[i]);
             mD[i] = 2.0 * P.radius[i];
@@ -244,7 +251,7 @@ public:
                 continue;
             }
             const double eps = (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * sample(s, mEpsCurrent);
-            const Vec3 u = sample(s, mSettings.overlap ? mFluidVelocity : mFields.velocity);
+            const Vec3 u = sample(s, fluidVelocity);
             mEpsP[i] = eps;
             mRe[i] = std::max(1e-12, mFluid.density * mD[i] * eps * norm(u - P.velocity[i]) / mFluid.viscosity);
             mSlipTarget[i] = u;
@@ -275,17 +282,14 @@ public:
         if (w.step - mLastFluidStep < std::uint64_t(mSettings.interval)) return;
         const double interval = double(w.step - mLastFluidStep) * w.settings.dt;
         mLastFluidStep = w.step;
-        if (mSettings.overlap && mStepPending) installFluidStep(w); // the step solved over the last interval
+        if (mStepPending) installFluidStep(w); // overlap: the step solved over the last interval
         captureFluidStep(w, interval);
-        if (!mSettings.overlap) {
-            solveFluidStep();
-            installFluidStep(w);
-        } else if (mWorker) {
+        if (mWorker)
             mWorker->start([this] { solveFluidStep(); });
-        } else {
+        else
             solveFluidStep();
-        }
         mStepPending = true;
+        if (!mSettings.overlap) installFluidStep(w);
     }
 
     void finish(World& w, RunStatus status) override
@@ -312,8 +316,10 @@ private:
                 P.implicitForce.impulse[i] = {};
             }
         const bool spreadK = P.hasImplicitForce() && !mModel->layered() && mModel->usesDragCoefficient();
-        mStepDragCoefficient.assign(spreadK ? P.implicitForce.coefficient.begin() : P.implicitForce.coefficient.end(),
-                                    P.implicitForce.coefficient.end());
+        if (spreadK)
+            mStepDragCoefficient = P.implicitForce.coefficient;
+        else
+            mStepDragCoefficient.clear();
         mStepPositions = P.position;
         mStepRadii = P.radius;
     }
