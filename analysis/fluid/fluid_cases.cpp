@@ -57,6 +57,7 @@ std::string variantScene(const BedVariant& v)
     setFluidKey(t, "deposit", "\"" + v.deposit + "\"");
     setFluidKey(t, "force_update", "\"" + v.forceUpdate + "\"");
     setFluidKey(t, "overlap", v.overlap ? "true" : "false");
+    for (const auto& [key, value] : v.fluidKeys) setFluidKey(t, key, value);
     replace(t, "drag = \"gidaspow\"",
             "drag = \"" + v.drag + "\"" + (v.filterLength > 0.0 ? "\nfilter_length = " + number(v.filterLength) : ""));
     replace(t, "seed = 20261212", "seed = " + std::to_string(v.seed));

@@ -4,6 +4,7 @@
 // that assert on the same runs.
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace pellet::fluidcases {
@@ -24,6 +25,8 @@ struct BedVariant {
     double filterLength = 0.0;                   ///< [m], 0: the default (one diameter)
     double settle = 0.6, ramp = 0.3, hold = 1.5; ///< [s]
     double averageOver = 1.0;                    ///< the last this many seconds [s]
+    /// Further [fluid] keys and their TOML values (the model's own settings).
+    std::vector<std::pair<std::string, std::string>> fluidKeys;
 };
 
 struct BedResult {

@@ -11,6 +11,13 @@ using namespace pellet::fluidcases;
 
 namespace {
 
+std::string number(double v)
+{
+    std::ostringstream s;
+    s << v;
+    return s.str();
+}
+
 std::string row(const BedVariant& v, const BedResult& r)
 {
     std::ostringstream s;
@@ -172,6 +179,47 @@ int main(int argc, char** argv)
            << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | " << r.heightSpread * 100
            << " | " << r.pressureRatio << " |\n";
         std::cerr << kn.deposit << " " << kn.forceUpdate << " " << kn.k << ": H " << r.height << "\n";
+    }
+    // 5. The volume_averaged model's own speed knobs: a shorter hold, as its reference runs
+    // slower than real time.
+    md << "\n## The volume_averaged model's speed knobs and what they cost\n\n"
+       << "The reference case with `model = \"volume_averaged\"` (settle 1 s, ramp 0.8 s), held 4 s; H and\n"
+       << "dp averaged over the last 3 s, sd as above; `overlap = true` in every row. Cells of d/2 or d;\n"
+       << "predictor: ARKStep's steps chosen by its error control (the model's defaults, order 3,\n"
+       << "relative tolerance 1e-4) or one fixed step of the order-2 method per fluid step\n"
+       << "(`predictor_steps = 1`, `order = 2`); the pressure equation's PCG tolerance; k: DEM steps\n"
+       << "per fluid step. The last row repeats the one before with another insertion seed. 'x real\n"
+       << "time': simulated over wall seconds of this report's run (all cores; the recorded speeds are\n"
+       << "in analysis/bench/results/).\n\n"
+       << "| cells | predictor | pressure tolerance | k | seed | H [cm] | sd [cm] | dp A / W' | x real time |\n"
+       << "|---|---|---|---|---|---|---|---|---|\n";
+    struct Solver {
+        double cell;
+        bool fixedStep;
+        double pressureTolerance;
+        int k;
+        long seed;
+    };
+    for (const Solver& so : {Solver{2.94e-3, false, 1e-9, 50, 20261212}, Solver{2.94e-3, true, 1e-6, 50, 20261212},
+                             Solver{5.88e-3, false, 1e-9, 50, 20261212}, Solver{5.88e-3, true, 1e-6, 50, 20261212},
+                             Solver{5.88e-3, true, 1e-6, 100, 20261212}, Solver{5.88e-3, true, 1e-6, 100, 7}}) {
+        BedVariant v;
+        v.model = "volume_averaged";
+        v.forceUpdate = "fluid_step";
+        v.overlap = true;
+        v.cellSize = so.cell;
+        v.couplingInterval = so.k;
+        v.seed = so.seed;
+        v.settle = 1.0, v.ramp = 0.8, v.hold = 4.0, v.averageOver = 3.0;
+        v.fluidKeys = {{"pressure_tolerance", number(so.pressureTolerance)}};
+        if (so.fixedStep) v.fluidKeys.insert(v.fluidKeys.end(), {{"predictor_steps", "1"}, {"order", "2"}});
+        const BedResult r = runBed(v);
+        md << std::setprecision(3) << "| " << (so.cell < 4e-3 ? "d/2" : "d") << " | "
+           << (so.fixedStep ? "1 fixed step, order 2" : "adaptive, order 3") << " | " << so.pressureTolerance << " | "
+           << so.k << " | " << so.seed << " | " << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100
+           << " | " << r.heightSpread * 100 << " | " << r.pressureRatio << " | " << r.simulated / r.wallSeconds
+           << " |\n";
+        std::cerr << "volume_averaged " << so.cell << " " << so.fixedStep << " " << so.k << ": H " << r.height << "\n";
     }
     std::ofstream out(argv[1]);
     out << md.str();

@@ -153,6 +153,8 @@ public:
         t.predictor = mSeconds.predictor;
         t.pressure = mSeconds.pressure;
         t.interpolation = mSeconds.interpolation;
+        t.predictorEvaluations = mSeconds.predictorEvaluations;
+        t.pressureIterations = mSeconds.pressureIterations;
         t.fluidSteps = mFluidSteps;
         t.demSteps = mDemSteps;
         t.cells = mGrid->size();
@@ -353,6 +355,8 @@ private:
         mSeconds.model += since(t0);
         mSeconds.predictor += mStepReport.predictorSeconds;
         mSeconds.pressure += mStepReport.pressureSeconds;
+        mSeconds.predictorEvaluations += std::uint64_t(mStepReport.predictorEvaluations);
+        mSeconds.pressureIterations += std::uint64_t(std::max(0, mStepReport.iterations));
         if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
             for (std::size_t c = 0; c < mGrid->size(); ++c)
                 if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
@@ -508,7 +512,8 @@ private:
     std::vector<Vec3> mHeldForce; ///< explicit fluid force by particle id (held between fluid steps)
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
-    } mSeconds;
+        std::uint64_t predictorEvaluations = 0, pressureIterations = 0;
+    } mSeconds;                            ///< and the work counts they go with
     mutable std::optional<Worker> mWorker; ///< last: its thread stops before the state it uses goes
 };
 
@@ -594,6 +599,10 @@ std::vector<ParamSpec> volumeAveragedParams()
                   1e-9, 0.0, 1e-2, true),
         boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true),
         intParam("order", "order of the ARK IMEX method of the predictor (3: 24 evaluations per step, 4: 36)", 3, 2, 5),
+        intParam("predictor_steps",
+                 "0: the predictor's steps chosen by its error control (the tolerances above); n: n equal steps "
+                 "per fluid step, no error control (faster; docs/fluid.md gives the cost in accuracy)",
+                 0, 0, 1000),
         realParam("grad_div", "m^2/s",
                   "grad-div stabilisation gamma grad(div(eps u) + d eps/dt) in the predictor (implicit); 0: off; "
                   "docs/fluid.md, \"volume_averaged\"",
@@ -721,6 +730,7 @@ void registerFluidPlugins(Registry& r)
                    s.pressureTolerance = p.real("pressure_tolerance");
                    s.voidFractionRate = p.flag("void_fraction_rate");
                    s.order = int(p.integer("order"));
+                   s.predictorSteps = int(p.integer("predictor_steps"));
                    s.gradDiv = p.real("grad_div");
                    s.implicitDrag = p.flag("implicit_drag");
                    s.kEpsilon = p.string("turbulence") == "k_epsilon";

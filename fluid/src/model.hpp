@@ -98,6 +98,7 @@ struct VolumeAveragedSettings {
     double pressureTolerance = 1e-9;               ///< PCG residual relative to the right-hand side
     bool voidFractionRate = true;                  ///< keep d eps/dt in the continuity equation
     int order = 3;                                 ///< of the ARK method (2 to 5)
+    int predictorSteps = 0;                        ///< fixed ARK steps per fluid step; 0: adaptive
     double gradDiv = 0.0;                          ///< grad-div coefficient gamma [m^2/s]; 0: off
     bool implicitDrag = false;                     ///< the drag's dependence on u implicit in the predictor
     bool kEpsilon = false;                         ///< the k-epsilon eddy viscosity (else laminar)

@@ -387,7 +387,9 @@ void printFluidBench(const pellet::fluid::FluidTimings& t)
                   << "_ns_per_cell=" << 1e9 * s / steps / cells << " " << name
                   << "_ns_per_particle=" << 1e9 * s / steps / np;
     std::cout << " interpolation_ns_per_particle_step="
-              << 1e9 * t.interpolation / double(std::max<std::uint64_t>(1, t.demSteps)) / np << std::endl;
+              << 1e9 * t.interpolation / double(std::max<std::uint64_t>(1, t.demSteps)) / np
+              << " predictor_evaluations_per_step=" << double(t.predictorEvaluations) / steps
+              << " pressure_iterations_per_step=" << double(t.pressureIterations) / steps << std::endl;
 }
 
 /// One line per run: what the benchmark programs and the side-by-side script parse.

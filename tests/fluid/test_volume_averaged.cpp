@@ -47,13 +47,19 @@ duration = 1.0
 } // namespace
 
 /// The steady Poiseuille flow conserves mass, so the grad-div term must leave it unchanged
-/// (a wrong sign or stencil would distort or destabilise it).
-class LaminarPipe : public ::testing::TestWithParam<double> {};
+/// (a wrong sign or stencil would distort or destabilise it); and a steady state of the
+/// fractional step does not depend on how the predictor integrates, so one fixed step per
+/// fluid step (no error control) must reach the same flow.
+struct PipeVariant {
+    const char* name;
+    std::string keys; ///< [fluid] keys added to the empty pipe's
+};
+class LaminarPipe : public ::testing::TestWithParam<PipeVariant> {};
 
 TEST_P(LaminarPipe, FlowIsPoiseuille)
 {
     std::string text = kEmptyPipe;
-    text.replace(text.find("forces = []"), 11, "forces = []\ngrad_div = " + std::to_string(GetParam()));
+    text.replace(text.find("forces = []"), 11, "forces = []\n" + GetParam().keys);
     Scene s = loadSceneText(text, "pipe.toml", builtinRegistry());
     prepareScene(s, false);
     World& w = *s.world;
@@ -92,10 +98,10 @@ TEST_P(LaminarPipe, FlowIsPoiseuille)
     EXPECT_LT(w.probes.at("fluid/continuity_residual"), 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(VolumeAveraged, LaminarPipe, ::testing::Values(0.0, 1e-3),
-                         [](const ::testing::TestParamInfo<double>& p) {
-                             return p.param > 0.0 ? "WithGradDiv" : "Plain";
-                         });
+INSTANTIATE_TEST_SUITE_P(VolumeAveraged, LaminarPipe,
+                         ::testing::Values(PipeVariant{"Plain", ""}, PipeVariant{"WithGradDiv", "grad_div = 1e-3"},
+                                           PipeVariant{"OneFixedPredictorStep", "predictor_steps = 1\norder = 2"}),
+                         [](const ::testing::TestParamInfo<PipeVariant>& p) { return p.param.name; });
 
 TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
 {

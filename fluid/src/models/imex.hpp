@@ -38,12 +38,19 @@ public:
         if (flag < 0) throw std::runtime_error(mWho + ": SUNDIALS " + what + " failed (" + std::to_string(flag) + ")");
     }
 
+    /// n > 0: n equal steps per advance, without error control (the tolerances then set only the
+    /// linear solves); 0: adaptive steps.
+    void setFixedSteps(int n) { mFixedSteps = n; }
+
     /// Advances y from t to t + dt; the counts are this step's.
     Counts advance(double t, double dt, N_Vector y)
     {
         check(ARKStepReInit(mMem, mExplicit, mImplicit, t, y), "ARKStepReInit");
         check(ARKStepSetStopTime(mMem, t + dt), "ARKStepSetStopTime");
-        if (mLastStep > 0.0) check(ARKStepSetInitStep(mMem, std::min(mLastStep, dt)), "ARKStepSetInitStep");
+        if (mFixedSteps > 0)
+            check(ARKStepSetFixedStep(mMem, dt / mFixedSteps), "ARKStepSetFixedStep");
+        else if (mLastStep > 0.0)
+            check(ARKStepSetInitStep(mMem, std::min(mLastStep, dt)), "ARKStepSetInitStep");
         double reached = t;
         check(ARKStepEvolve(mMem, t + dt, y, &reached, ARK_NORMAL), "ARKStepEvolve");
         long steps = 0, fe = 0, fi = 0, lin = 0;
@@ -59,6 +66,7 @@ private:
     ARKRhsFn mExplicit, mImplicit;
     void* mMem = nullptr;
     double mLastStep = 0.0;
+    int mFixedSteps = 0;
 };
 
 } // namespace pellet::fluid

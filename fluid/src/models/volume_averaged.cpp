@@ -86,6 +86,7 @@ public:
         check(ARKStepSetLinear(ark, 0), "ARKStepSetLinear"); // the implicit part is linear (affine)
         check(ARKStepSetPreconditioner(ark, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
         check(ARKStepSetOrder(ark, mSettings.order), "ARKStepSetOrder");
+        mArk->setFixedSteps(mSettings.predictorSteps);
         mPressure = std::make_unique<PressureEquation>(grid);
         mPressure->assemble(mEps);
         if (mSettings.kEpsilon) {
