@@ -329,15 +329,21 @@ double equilibriumSlip(const fluid::DragLaw& law, double eps)
 // the default b = d every bed rises (docs/fluid.md, "What sets the bed height").
 TEST(FluidCoupling, PeriodicHomogeneousBedSitsAtTheDragLawsEquilibrium)
 {
-    // Every built-in law but two: Schiller-Naumann, whose 0.422 is below random packing (§2.5),
-    // and Tenneti, whose bed does not stay homogeneous (its spheres gather at eps 0.53 +- 0.07 in
-    // the 0.553 box and it implies 0.529; docs/fluid.md). Ergun alone has Gidaspow's root
-    // (Gidaspow is Ergun below 0.8).
-    const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742},  {"ergun", 0.742}, {"wen_yu", 0.584},
-                                                   {"di_felice", 0.609}, {"rong", 0.635},  {"koch_hill", 0.603},
-                                                   {"beetstra", 0.624},  {"tang", 0.534}};
+    // Every built-in law but Schiller-Naumann, whose 0.422 is below random packing (§2.5). Ergun
+    // alone has Gidaspow's root (Gidaspow is Ergun below 0.8). Tenneti's bed does not stay
+    // homogeneous with the 4 d filter (its spheres gather at eps 0.53 +- 0.07 in the 0.553 box and
+    // it implies 0.529, docs/fluid.md); a filter as wide as the box (0.05 m), with which every
+    // sphere sees the bed's void fraction, keeps it homogeneous.
+    struct Law {
+        const char* name;
+        double eps;    ///< verification.md §2.5
+        double filter; ///< [m]
+    };
+    const Law laws[] = {{"gidaspow", 0.742, 0.0235},  {"ergun", 0.742, 0.0235}, {"wen_yu", 0.584, 0.0235},
+                        {"di_felice", 0.609, 0.0235}, {"rong", 0.635, 0.0235},  {"koch_hill", 0.603, 0.0235},
+                        {"beetstra", 0.624, 0.0235},  {"tang", 0.534, 0.0235},  {"tenneti", 0.553, 0.05}};
     const double width = 0.048, height = 0.096, d = 5.88e-3, U = 0.132;
-    for (const auto& [name, table] : laws) {
+    for (const auto& [name, table, filter] : laws) {
         const fluid::DragLaw& law = *fluid::findDragLaw(name);
         EXPECT_NEAR(equilibriumSlip(law, table), U, 0.01 * U) << name << ": the law against verification.md §2.5";
         // N spheres for the table's eps on a lattice (jittered, so the bed does not start ordered).
@@ -375,7 +381,8 @@ region = "box"
 box_min = [-0.024, -0.024, 0.0]
 box_max = [0.024, 0.024, 0.096]
 cell_size = 3e-3
-filter_length = 0.0235
+filter_length = )"
+             << filter << R"(
 inlet_velocity = 0.132
 ramp_time = 0.0
 deposit = "divided"
