@@ -551,68 +551,101 @@ namespace {
 /// v += h F/m, with the store's implicit linear force K (u - v) (if enabled) taken at the new
 /// velocity: v' = (v + h F/m + h (K/m) u) / (1 + h K/m); its impulse h K (u - v') is recorded.
 /// A fixed particle keeps its velocity but still records the impulse (a frozen bed's drag).
-inline void kick(ParticleStore& P, std::size_t i, double h, bool implicit)
+template <bool Implicit> inline void kick(ParticleStore& P, std::size_t i, double h, bool fixed)
 {
-    const bool fixed = (P.flags[i] & kFlagFixed) != 0;
-    if (!implicit) {
+    if constexpr (!Implicit) {
         if (!fixed) P.velocity[i] += (h * P.invMass[i]) * P.force[i];
-        return;
+    } else {
+        auto& f = P.implicitForce;
+        if (!fixed) {
+            const double hk = h * f.coefficient[i] * P.invMass[i];
+            P.velocity[i] = (1.0 / (1.0 + hk)) * (P.velocity[i] + (h * P.invMass[i]) * P.force[i] + hk * f.target[i]);
+        }
+        f.impulse[i] += (h * f.coefficient[i]) * (f.target[i] - P.velocity[i]);
     }
-    auto& f = P.implicitForce;
-    if (!fixed) {
-        const double hk = h * f.coefficient[i] * P.invMass[i];
-        P.velocity[i] = (1.0 / (1.0 + hk)) * (P.velocity[i] + (h * P.invMass[i]) * P.force[i] + hk * f.target[i]);
-    }
-    f.impulse[i] += (h * f.coefficient[i]) * (f.target[i] - P.velocity[i]);
+}
+
+/// Calls f.template operator()<Implicit>() with the store's implicit force as a compile-time
+/// value, so that the kicks' loops carry no test of it.
+template <class F> auto withImplicit(const ParticleStore& P, F&& f)
+{
+    return P.hasImplicitForce() ? f.template operator()<true>() : f.template operator()<false>();
 }
 
 } // namespace
 
-void World::firstHalfKick(double& maxDisplacement2)
+bool World::firstHalfKick(double& maxDisplacement2)
 {
     const double dt = settings.dt, h = 0.5 * settings.dt;
     auto& P = particles;
-    const bool implicit = P.hasImplicitForce();
     const auto& ref = mPairs.referencePosition;
-    maxDisplacement2 = orderFreeReduce(
-        P.size(), 0.0,
-        [&](const IndexRange& r, double m) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                kick(P, i, h, implicit);
-                if (P.flags[i] & kFlagFixed) continue;
-                P.position[i] += dt * P.velocity[i];
-                P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
-                m = std::max(m, norm2(P.position[i] - ref[i]));
-            }
-            return m;
-        },
-        [](double a, double b) { return std::max(a, b); }); // max is exact: order-independent
+    // The largest displacement since the list was built (max is exact in any order), and a
+    // finiteness probe as in secondHalfKick: a non-finite position must not reach the list.
+    struct Drift {
+        double max2 = 0.0, probe = 0.0;
+    };
+    const Drift d = withImplicit(P, [&]<bool Implicit>() {
+        return orderFreeReduce(
+            P.size(), Drift{},
+            [&](const IndexRange& r, Drift m) {
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    const bool fixed = (P.flags[i] & kFlagFixed) != 0;
+                    kick<Implicit>(P, i, h, fixed);
+                    if (fixed) continue;
+                    P.position[i] += dt * P.velocity[i];
+                    P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
+                    const Vec3 x = P.position[i];
+                    m.probe += 0.0 * (x.x + x.y + x.z);
+                    m.max2 = std::max(m.max2, norm2(x - ref[i]));
+                }
+                return m;
+            },
+            [](Drift a, const Drift& b) {
+                return Drift{std::max(a.max2, b.max2), a.probe + b.probe};
+            });
+    });
+    maxDisplacement2 = d.max2;
+    return std::isfinite(d.probe);
 }
 
 bool World::secondHalfKick()
 {
     const double h = 0.5 * settings.dt;
     auto& P = particles;
-    const bool implicit = P.hasImplicitForce();
-    const bool finite = orderFreeReduce(
-        P.size(), true,
-        [&](const IndexRange& r, bool ok) {
-            for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                kick(P, i, h, implicit);
-                if (!(P.flags[i] & kFlagFixed)) P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
-                ok = ok && isFinite(P.velocity[i]) && isFinite(P.omega[i]) && isFinite(P.position[i]);
-            }
-            return ok;
-        },
-        [](bool a, bool b) { return a && b; });
-    return finite;
+    // A sum of the state's components is finite exactly when all are (a NaN or an infinity
+    // propagates), without a test per particle.
+    const double probe = withImplicit(P, [&]<bool Implicit>() {
+        return orderFreeReduce(
+            P.size(), 0.0,
+            [&](const IndexRange& r, double sum) {
+                for (std::size_t i = r.begin(); i != r.end(); ++i) {
+                    const bool fixed = (P.flags[i] & kFlagFixed) != 0;
+                    kick<Implicit>(P, i, h, fixed);
+                    if (!fixed) P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
+                    const Vec3 s = P.velocity[i] + P.omega[i] + P.position[i];
+                    sum += 0.0 * (s.x + s.y + s.z);
+                }
+                return sum;
+            },
+            [](double a, double b) { return a + b; }); // 0 or not finite, in any order
+    });
+    return std::isfinite(probe);
+}
+
+bool World::stepFailed(bool finite)
+{
+    mFailure = std::string(finite ? "a particle is passing through another or through a wall (overlap above half "
+                                    "the smaller diameter)"
+                                  : "the state became non-finite") +
+               " at step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + diagnose();
+    return false;
 }
 
 bool World::advance()
 {
     auto t0 = Clock::now();
     double maxDisplacement2 = 0.0;
-    firstHalfKick(maxDisplacement2);
+    if (!firstHalfKick(maxDisplacement2)) return stepFailed(false);
     for (auto& wall : walls) wall->move(settings.dt);
     profile.seconds[Profile::Integrate] += secondsSince(t0);
 
@@ -635,13 +668,7 @@ bool World::advance()
     profile.seconds[Profile::Integrate] += secondsSince(t0);
     time += settings.dt;
     ++step;
-    if (!finite || mPassedThrough) {
-        mFailure = std::string(finite ? "a particle is passing through another or through a wall (overlap above half "
-                                        "the smaller diameter)"
-                                      : "the state became non-finite") +
-                   " at step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + diagnose();
-        return false;
-    }
+    if (!finite || mPassedThrough) return stepFailed(finite);
     t0 = Clock::now();
     try {
         for (auto& p : plugins) p->afterStep(*this);

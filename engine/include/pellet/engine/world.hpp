@@ -105,8 +105,11 @@ private:
     void buildPairList();
     void restoreHistory(const std::vector<SavedContact>& saved);
     void computeForces();
-    void firstHalfKick(double& maxDisplacement2);
+    /// Both return false when the state stopped being finite.
+    bool firstHalfKick(double& maxDisplacement2);
     bool secondHalfKick();
+    /// Sets failure() for a state that stopped being finite or a sphere passing through.
+    bool stepFailed(bool finite);
 
     PairList mPairs;
     std::vector<WallContactColumn> mWallContacts;
