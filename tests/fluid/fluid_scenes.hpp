@@ -1,6 +1,7 @@
 #pragma once
 // Scene-text pieces the fluid tests share: the glass of the reference study (E softened to
 // 5e6 Pa, as the reference scene), with or without its contact law and interaction.
+#include <sstream>
 #include <string>
 
 namespace pellet::test {
@@ -22,5 +23,16 @@ materials = ["glass", "glass"]
 restitution = 0.1
 friction = 0.05
 )";
+
+/// An [[insert]] of one glass sphere on the axis at height z [m] (fixed: a probe where the
+/// test is about the fluid alone, since a scene needs a particle).
+inline std::string oneSphere(double z, double radius, bool fixed)
+{
+    std::ostringstream s;
+    s << "\n[[insert]]\ntype = \"particle\"\nmaterial = \"glass\"\nposition = [0.0, 0.0, " << z
+      << "]\nradius = " << radius << "\n"
+      << (fixed ? "fixed = true\n" : "");
+    return s.str();
+}
 
 } // namespace pellet::test

@@ -44,12 +44,7 @@ TEST(FluidCoupling, SingleSphereReachesTheSchillerNaumannTerminalVelocity)
 {
     // verification.md §2.1: d = 5.88 mm, 2330 kg/m^3 in water, U_t = 0.4822 m/s (Re_t = 2835,
     // C_D = 0.44). A wide box (10 d), fluid at rest, filter of 3 d so that eps ~ 1 at the sphere.
-    const std::string text = kMaterials + R"(
-[[insert]]
-type = "particle"
-material = "glass"
-position = [0.0, 0.0, 0.55]
-radius = 2.94e-3
+    const std::string text = kMaterials + test::oneSphere(0.55, 2.94e-3, false) + R"(
 [fluid]
 model = "plug"
 drag = "schiller_naumann"

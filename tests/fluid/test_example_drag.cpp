@@ -33,12 +33,7 @@ TEST(ExampleDragLibrary, LoadsAndMatchesTheBuiltinWenYu)
 
 TEST(ExampleDragLibrary, AScenePicksItUp)
 {
-    const std::string text = test::kGlass + std::string(R"(
-[[insert]]
-type = "particle"
-material = "glass"
-position = [0.0, 0.0, 0.05]
-radius = 2.94e-3
+    const std::string text = test::kGlass + test::oneSphere(0.05, 2.94e-3, false) + std::string(R"(
 [fluid]
 model = "plug"
 region = "cylinder"

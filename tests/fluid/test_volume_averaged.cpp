@@ -18,13 +18,7 @@ using namespace pellet;
 
 namespace {
 
-const std::string kEmptyPipe = test::kGlass + R"(
-[[insert]]
-type = "particle"          # a tiny fixed sphere at the outlet: a scene needs one
-material = "glass"
-position = [0.0, 0.0, 0.198]
-radius = 0.2e-3
-fixed = true
+const std::string kEmptyPipe = test::kGlass + test::oneSphere(0.198, 0.2e-3, true) + R"(
 [fluid]
 model = "volume_averaged"
 viscosity = 0.2            # Re_D = 1.3: developed within a diameter, steady after 0.2 s (R^2/5.8 nu = 0.14 s)
@@ -54,6 +48,7 @@ struct PipeVariant {
     const char* name;
     std::string keys; ///< [fluid] keys added to the empty pipe's
 };
+void PrintTo(const PipeVariant& v, std::ostream* os) { *os << v.name; }
 class LaminarPipe : public ::testing::TestWithParam<PipeVariant> {};
 
 TEST_P(LaminarPipe, FlowIsPoiseuille)
@@ -126,13 +121,7 @@ TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
 // constant C2 = 1.92 sets the decay exponent). Checked in the box's centre, far from its walls.
 TEST(KEpsilon, HomogeneousTurbulenceDecaysAsTheModelPredicts)
 {
-    const std::string text = test::kGlass + R"(
-[[insert]]
-type = "particle"
-material = "glass"
-position = [0.0, 0.0, 0.099]
-radius = 0.2e-3
-fixed = true
+    const std::string text = test::kGlass + test::oneSphere(0.099, 0.2e-3, true) + R"(
 [fluid]
 model = "volume_averaged"
 region = "box"
