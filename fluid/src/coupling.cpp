@@ -148,13 +148,13 @@ public:
         FluidTimings t;
         t.deposit = mVoids->depositSeconds();
         t.filter = mVoids->filterSeconds();
-        t.exchange = mSeconds.exchange; // spreading and sampling, their filters apart
-        t.model = mSeconds.model;
-        t.predictor = mSeconds.predictor;
-        t.pressure = mSeconds.pressure;
-        t.interpolation = mSeconds.interpolation;
-        t.predictorEvaluations = mSeconds.predictorEvaluations;
-        t.pressureIterations = mSeconds.pressureIterations;
+        t.exchange = mCosts.exchange; // spreading and sampling, their filters apart
+        t.model = mCosts.model;
+        t.predictor = mCosts.predictor;
+        t.pressure = mCosts.pressure;
+        t.interpolation = mCosts.interpolation;
+        t.predictorEvaluations = mCosts.predictorEvaluations;
+        t.pressureIterations = mCosts.pressureIterations;
         t.fluidSteps = mFluidSteps;
         t.demSteps = mDemSteps;
         t.cells = mGrid->size();
@@ -221,7 +221,7 @@ public:
         else
             addFluidForces(w);
         mResample = false;
-        mSeconds.interpolation += since(t0);
+        mCosts.interpolation += since(t0);
         ++mDemSteps;
     }
 
@@ -340,7 +340,7 @@ private:
             mVoids->spread(mMeanDrag, mExchangedDrag);
             if (!mStepDragCoefficient.empty()) mVoids->spread(std::span<const double>(mStepDragCoefficient), mCellK);
         }
-        mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
+        mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
         mVoids->map(mStepPositions, mStepRadii); // timed inside: deposit and filter
         mStepEpsPrevious.swap(mStepEpsCurrent);
@@ -352,11 +352,11 @@ private:
         (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
         if (!mStepDragCoefficient.empty()) exchange.dragCoefficient = &mCellK;
         mStepReport = mModel->advance(*mGrid, mFluid, mStepTime - mStepInterval, mStepInterval, exchange, mFields);
-        mSeconds.model += since(t0);
-        mSeconds.predictor += mStepReport.predictorSeconds;
-        mSeconds.pressure += mStepReport.pressureSeconds;
-        mSeconds.predictorEvaluations += std::uint64_t(mStepReport.predictorEvaluations);
-        mSeconds.pressureIterations += std::uint64_t(std::max(0, mStepReport.iterations));
+        mCosts.model += since(t0);
+        mCosts.predictor += mStepReport.predictorSeconds;
+        mCosts.pressure += mStepReport.pressureSeconds;
+        mCosts.predictorEvaluations += std::uint64_t(mStepReport.predictorEvaluations);
+        mCosts.pressureIterations += std::uint64_t(std::max(0, mStepReport.iterations));
         if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
             for (std::size_t c = 0; c < mGrid->size(); ++c)
                 if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
@@ -435,7 +435,7 @@ private:
             adjoint(mFields.viscousStress, viscousStress);
         else
             viscousStress.assign(mGrid->size(), Vec3{});
-        mSeconds.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
+        mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
     }
     /// A layered model's fields are uniform over each layer: their adjoint is the 1D filter.
     void adjoint(const std::vector<Vec3>& field, std::vector<Vec3>& sampled)
@@ -513,7 +513,7 @@ private:
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
         std::uint64_t predictorEvaluations = 0, pressureIterations = 0;
-    } mSeconds;                            ///< and the work counts they go with
+    } mCosts;                              ///< wall seconds of the phases and their work counts
     mutable std::optional<Worker> mWorker; ///< last: its thread stops before the state it uses goes
 };
 

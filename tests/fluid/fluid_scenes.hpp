@@ -35,4 +35,12 @@ inline std::string oneSphere(double z, double radius, bool fixed)
     return s.str();
 }
 
+/// The head of a plug-flow [fluid] table over the reference pipe (D = 25.4 mm) from z = 0 to top [m].
+inline std::string plugInPipe(double top)
+{
+    std::ostringstream s;
+    s << "[fluid]\nmodel = \"plug\"\nregion = \"cylinder\"\nradius = 0.0127\nbottom = 0.0\ntop = " << top << "\n";
+    return s.str();
+}
+
 } // namespace pellet::test

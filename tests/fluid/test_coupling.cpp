@@ -245,13 +245,7 @@ axis_point = [0, 0, 0]
 axis = [0, 0, 1]
 radius = 0.0127
 material = "glass"
-[fluid]
-model = "plug"
-region = "cylinder"
-radius = 0.0127
-bottom = 0.0
-top = 0.1
-cell_size = 2.94e-3
+)" + test::plugInPipe(0.1) + R"(cell_size = 2.94e-3
 inlet_velocity = 0.05
 ramp_time = 0.0
 [output]

@@ -33,16 +33,8 @@ TEST(ExampleDragLibrary, LoadsAndMatchesTheBuiltinWenYu)
 
 TEST(ExampleDragLibrary, AScenePicksItUp)
 {
-    const std::string text = test::kGlass + test::oneSphere(0.05, 2.94e-3, false) + std::string(R"(
-[fluid]
-model = "plug"
-region = "cylinder"
-radius = 0.0127
-bottom = 0.0
-top = 0.1
-cell_size = 3e-3
-drag_library = ")") + library() +
-                             R"("
+    const std::string text = test::kGlass + test::oneSphere(0.05, 2.94e-3, false) + test::plugInPipe(0.1) +
+                             "cell_size = 3e-3\ndrag_library = \"" + library() + R"("
 [[stage]]
 duration = 0.01
 )";
