@@ -14,6 +14,7 @@ option(PELLET_FUZZ "Build the libFuzzer target of the scene loader (clang only)"
 
 # Order matters (build-notes P2/P3): TBB from its config before anything that ships a FindTBB.
 find_package(TBB 2021 CONFIG REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(tomlplusplus 3 CONFIG REQUIRED)
 find_package(CLI11 2 CONFIG REQUIRED)

@@ -15,11 +15,12 @@ add_library(pellet_fluid STATIC
   src/models/volume_averaged.cpp
   src/models/k_epsilon.cpp
   src/fast_reductions.cpp
+  src/filter_modes.cpp
   src/pressure.cpp
   src/void_fraction.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)
 target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsolpcg
+target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE Eigen3::Eigen OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsolpcg
                                                      SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolband SUNDIALS::sunmatrixband ${CMAKE_DL_LIBS} pellet_warnings)
 
 # The drag-law ABI, exported for user libraries built out of tree (plugins/example_drag).

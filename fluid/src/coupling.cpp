@@ -564,8 +564,9 @@ std::vector<ParamSpec> couplingParams()
                            std::nullopt, 0.0, 1e3)),
         intParam("filter_steps", "diffusion: backward-Euler steps of the filter", 2, 1, 100),
         realParam("filter_tolerance", "-",
-                  "diffusion: residual of each filter solve relative to its largest right-hand side; the void "
-                  "fraction's error is below about a quarter of it (the total stays exact)",
+                  "diffusion: residual of each iterative filter solve relative to its largest right-hand side; "
+                  "the void fraction's error is below about a quarter of it (the total stays exact); sections "
+                  "of at most 256 cells per layer are solved directly, without it",
                   1e-4, 1e-12, 1e-2),
         realParam("big_particle_factor", "-", "big_particle: radius of the spreading sphere over the particle's", 2.0,
                   1.0, 10.0),

@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 namespace pellet::fluid {
@@ -230,6 +231,7 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     const auto [l0, l1] = window();
     const std::size_t c0 = std::size_t(l0) * g.cellsPerLayer(), n = std::size_t(l1 - l0 + 1) * g.cellsPerLayer();
     const SectionStencil& S = sectionStencil();
+    if (filtersDirectly()) return filterByModes(std::span<T>(amount.data() + c0, n), c0);
     const std::size_t P = g.cellsPerLayer(), L = std::size_t(l1 - l0 + 1);
     // The diagonal (and its inverse) of a layer: interior, at one end of the window, or alone.
     const bool ring = g.periodicLayers() && L >= 3; // the window is every layer, wrapping
@@ -320,6 +322,54 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     for (std::size_t c = 0; c < n; ++c) amount[c0 + c] = g.openVolume(c0 + c) * (conc[c] + shift);
 }
 
+/// The same filter solved directly (filter_modes.hpp): with amounts a = V c and Phi^T V Phi = I,
+/// each backward-Euler step is (Lambda + beta T) alpha' = alpha on the modes alpha = Phi^T a.
+/// `amount` holds the window's cells, from cell c0 on.
+void VoidFraction::filterByModes(std::span<double> amount, std::size_t c0)
+{
+    const Grid& g = mGrid;
+    const std::size_t P = g.cellsPerLayer(), n = amount.size(), layers = n / P;
+    if (mModes.count != P) {
+        const SectionStencil& S = mStencil;
+        std::vector<double> volume(P);
+        for (std::size_t c = 0; c < P; ++c) volume[c] = g.openVolume(c);
+        mModes = sectionModes(S.diag[2], S.lateral, S.weight, volume);
+    }
+    const bool ring = g.periodicLayers() && layers >= 3;
+    if (!mModeSolver.factored(P, layers, ring)) {
+        const double h = g.cellSize();
+        const double kappa = mSettings.filterLength * mSettings.filterLength / (4.0 * mSettings.filterSteps);
+        mModeSolver.factor(mModes.lambda, kappa / (h * h), layers, ring);
+    }
+    mModeAmplitudes.resize(n);
+    const double total = std::accumulate(amount.begin(), amount.end(), 0.0);
+    mModes.toModes(amount, mModeAmplitudes, layers);
+    for (int step = 0; step < mSettings.filterSteps; ++step) mModeSolver.solve(std::span<double>(mModeAmplitudes));
+    mModes.fromModes(mModeAmplitudes, amount, layers); // concentrations
+    // Amounts again; the operator conserves the total, the round-off goes back by volume.
+    double after = 0.0, volume = 0.0;
+    for (std::size_t c = 0; c < n; ++c) {
+        const double v = g.openVolume(c0 + c);
+        amount[c] *= v;
+        after += amount[c];
+        volume += v;
+    }
+    const double shift = (total - after) / volume;
+    for (std::size_t c = 0; c < n; ++c) amount[c] += g.openVolume(c0 + c) * shift;
+}
+
+/// A vector amount, component by component.
+void VoidFraction::filterByModes(std::span<Vec3> amount, std::size_t c0)
+{
+    std::vector<double>& component = mModeComponent;
+    component.resize(amount.size());
+    for (int d = 0; d < 3; ++d) {
+        for (std::size_t c = 0; c < amount.size(); ++c) component[c] = amount[c][d];
+        filterByModes(std::span<double>(component), c0);
+        for (std::size_t c = 0; c < amount.size(); ++c) amount[c][d] = component[c];
+    }
+}
+
 /// The filter's matrix V + kappa L, from one layer's cross-section: the region is prismatic,
 /// so every layer has the same coefficients; only the window's end layers miss a vertical
 /// neighbour. A missing lateral neighbour (the wall) points at the cell itself with weight 0.
@@ -366,59 +416,19 @@ VoidFraction::Window VoidFraction::window() const
     return {std::max(0, w.first - margin), std::min(g.layers() - 1, w.last + margin)};
 }
 
-namespace {
-
-/// Solves the tridiagonal system lower_k x_k-1 + diag_k x_k + upper_k x_k+1 = r_k (Thomas).
-void thomas(std::span<const double> lower, std::span<const double> diag, std::span<const double> upper,
-            std::span<Vec3> x)
-{
-    const std::size_t n = diag.size();
-    std::vector<double> c(n);
-    double previous = 0.0;
-    for (std::size_t k = 0; k < n; ++k) {
-        const double denominator = diag[k] - lower[k] * previous;
-        x[k] = (1.0 / denominator) * (x[k] - lower[k] * (k > 0 ? x[k - 1] : Vec3{}));
-        c[k] = previous = upper[k] / denominator;
-    }
-    for (std::size_t k = n - 1; k-- > 0;) x[k] -= c[k] * x[k + 1];
-}
-
-} // namespace
-
 void VoidFraction::filterLayers(std::vector<Vec3>& conc, Window w)
 {
     // Each step: C_k + beta (2 C_k - C_k-1 - C_k+1) = C_k^old with beta = kappa / h^2, with zero
-    // flux at the window's ends (Thomas), or around the ring of layers of a periodic box
-    // (Sherman-Morrison on the cyclic system, Press et al., Numerical Recipes 2.7).
+    // flux at the window's ends, or around the ring of layers of a periodic box: the uniform
+    // mode (lambda = 1) of the 3D filter's direct solve.
     const double h = mGrid.cellSize();
     const double beta = mSettings.filterLength * mSettings.filterLength / (4.0 * mSettings.filterSteps) / (h * h);
     const std::size_t n = std::size_t(w.last - w.first + 1);
     const bool ring = mGrid.periodicLayers() && n >= 3;
     if (n <= 1 || (mGrid.periodicLayers() && !ring)) return;
-    std::vector<double> lower(n, -beta), upper(n, -beta), diag(n, 1.0 + 2.0 * beta);
-    std::span<Vec3> x(conc.data() + w.first, n);
-    if (!ring) {
-        lower[0] = upper[n - 1] = 0.0;
-        diag[0] = diag[n - 1] = 1.0 + beta;
-        for (int step = 0; step < mSettings.filterSteps; ++step) thomas(lower, diag, upper, x);
-        return;
-    }
-    // The corners A[0][n-1] = A[n-1][0] = -beta: A = T + u v^T with u = (g, 0..0, -beta),
-    // v = (1, 0..0, -beta / g), g = -diag_0.
-    const double g = -diag[0];
-    std::vector<double> modified = diag;
-    modified[0] -= g, modified[n - 1] -= beta * beta / g;
-    lower[0] = upper[n - 1] = 0.0;
-    std::vector<Vec3> z(n);
-    z[0] = {g, g, g}, z[n - 1] = {-beta, -beta, -beta};
-    thomas(lower, modified, upper, z);
-    for (int step = 0; step < mSettings.filterSteps; ++step) {
-        thomas(lower, modified, upper, x);
-        for (int d = 0; d < 3; ++d) {
-            const double f = (x[0][d] - beta * x[n - 1][d] / g) / (1.0 + z[0][d] - beta * z[n - 1][d] / g);
-            for (std::size_t k = 0; k < n; ++k) x[k][d] -= f * z[k][d];
-        }
-    }
+    if (!mLayerSolver.factored(1, n, ring)) mLayerSolver.factor(std::vector<double>{1.0}, beta, n, ring);
+    const std::span<Vec3> x(conc.data() + w.first, n);
+    for (int step = 0; step < mSettings.filterSteps; ++step) mLayerSolver.solve(x);
 }
 
 void VoidFraction::spreadLayers(std::span<const Vec3> perParticle, std::vector<Vec3>& perLayer)

@@ -1,6 +1,7 @@
 #pragma once
 // Particles to grid: the void fraction and, through the same weights and the same filter,
 // the momentum the particles exchange with the fluid (docs/fluid.md, "Void fraction").
+#include "filter_modes.hpp"
 #include "pellet/engine/vec3.hpp"
 #include "pellet/fluid/grid.hpp"
 
@@ -19,10 +20,13 @@ std::vector<std::string> voidSchemeNames();
 
 struct VoidSettings {
     VoidScheme scheme = VoidScheme::Diffusion;
-    bool exactDeposit = true;       ///< diffusion: exact sphere-cell overlaps, else the 29 sub-volumes
-    double filterLength = 0.0;      ///< diffusion bandwidth b [m], D T = b^2 / 4 (Sun & Xiao 2015)
-    int filterSteps = 2;            ///< backward-Euler steps of the filter
-    double filterTolerance = 1e-4;  ///< residual of each filter solve, relative to the largest right-hand side
+    bool exactDeposit = true;      ///< diffusion: exact sphere-cell overlaps, else the 29 sub-volumes
+    double filterLength = 0.0;     ///< diffusion bandwidth b [m], D T = b^2 / 4 (Sun & Xiao 2015)
+    int filterSteps = 2;           ///< backward-Euler steps of the filter
+    double filterTolerance = 1e-4; ///< residual of each iterative filter solve, relative to the largest right-hand side
+    /// The filter is solved directly, by the section's modes, up to this many cells per layer
+    /// (a P x P transform per layer), and by conjugate gradients above.
+    std::size_t directSectionLimit = 256;
     double bigParticleFactor = 2.0; ///< enlargement of the big-particle sphere's radius
     double minVoidFraction = 0.2;   ///< clipping floor (a logged safety net)
 };
@@ -48,6 +52,8 @@ public:
     std::size_t clippedCells() const { return mClipped; }
     double minimum() const { return mMinimum; } ///< the smallest eps of the last map, before clipping
     const Deposit& deposit() const { return mDeposit; }
+    /// Whether the diffusion filter is solved directly (by the section's modes) on this grid.
+    bool filtersDirectly() const { return mGrid.cellsPerLayer() <= mSettings.directSectionLimit; }
     /// Wall seconds spent depositing and filtering (volume, momentum and fields) so far.
     double depositSeconds() const { return mDepositSeconds; }
     double filterSeconds() const { return mFilterSeconds; }
@@ -84,6 +90,8 @@ private:
     void depositParticle(const Vec3& x, double r);
     template <class T> struct WarmStart;
     template <class T> void filter(std::vector<T>& amount, WarmStart<T>& guess);
+    void filterByModes(std::span<double> amount, std::size_t c0);
+    void filterByModes(std::span<Vec3> amount, std::size_t c0);
     template <class T> void spreadAmount(std::span<const T> perParticle, std::vector<T>& perCell, WarmStart<T>& guess);
 
     const Grid& mGrid;
@@ -110,6 +118,9 @@ private:
     };
     const SectionStencil& sectionStencil();
     SectionStencil mStencil;
+    SectionModes mModes;                                 ///< the direct solve's section modes (when used)
+    LayerSolver mModeSolver, mLayerSolver;               ///< the direct 3D solve's, and the 1D filter's
+    std::vector<double> mModeAmplitudes, mModeComponent; ///< per (layer, mode); one component per cell
     std::vector<double> mInverseDiag; ///< the preconditioner over the window starting at cell mInverseDiagFirst
     std::size_t mInverseDiagFirst = 0;
     // The conjugate-gradient vectors, kept to spare the allocations.

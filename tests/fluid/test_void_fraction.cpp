@@ -268,3 +268,45 @@ TEST(VoidFraction, TheOneDimensionalFilterMatchesTheLayerSumsOfTheThreeDimension
     EXPECT_GT(std::abs(perLayer[20].z - perLayer[21].z), 1e3); // the filter did act, not too much
     EXPECT_LT(std::abs(perLayer[20].z - perLayer[21].z), 19810.0 * 0.9);
 }
+
+// The direct filter (the section's modes, docs/fluid.md "Filter") solves the same equations as
+// the conjugate gradients, exactly: both must agree to the iterative solve's tolerance, on a
+// pipe (zero-flux ends of the window) and on a periodic box (a ring of layers), for the volume
+// and for a vector amount.
+TEST(VoidFraction, TheDirectFilterMatchesTheIterativeOne)
+{
+    Region box;
+    box.shape = Region::Shape::Box;
+    box.boxMin = {-0.01125, -0.01125, 0.0}, box.boxMax = {0.01125, 0.01125, 0.0}; // 8 cells across
+    box.zMin = 0.0, box.zMax = 0.045;
+    box.periodic = {true, true, true};
+    const Bed bed = randomBed(40, 5); // inside the pipe's radius, so inside the box's too
+    for (const Region& region : {pipe(0.0127, 0.0, 0.12), box}) {
+        const Grid g(region, 2.94e-3);
+        VoidSettings s;
+        s.filterLength = 5.88e-3;
+        s.filterTolerance = 1e-12;
+        s.minVoidFraction = 0.0;
+        VoidFraction direct(g, s);
+        s.directSectionLimit = 0;
+        VoidFraction iterative(g, s);
+        ASSERT_TRUE(direct.filtersDirectly());
+        ASSERT_FALSE(iterative.filtersDirectly());
+        direct.map(bed.position, bed.radius);
+        iterative.map(bed.position, bed.radius);
+        std::vector<Vec3> force(bed.position.size()), fDirect, fIterative;
+        for (std::size_t k = 0; k < force.size(); ++k) force[k] = {std::sin(double(k)), 1.0, std::cos(double(k))};
+        direct.spread(force, fDirect);
+        iterative.spread(force, fIterative);
+        double largest = 0.0, worst = 0.0, solid = 0.0;
+        for (std::size_t c = 0; c < g.size(); ++c) {
+            largest = std::max(largest, direct.solidVolume()[c]);
+            worst = std::max(worst, std::abs(direct.solidVolume()[c] - iterative.solidVolume()[c]));
+            solid += direct.solidVolume()[c];
+            for (int d = 0; d < 3; ++d) worst = std::max(worst, 1e-9 * std::abs(fDirect[c][d] - fIterative[c][d]));
+        }
+        EXPECT_NEAR(solid, bed.volume, 1e-15 * bed.volume * 1e3);
+        EXPECT_GT(largest, 0.1 * g.cellVolume()); // a deposit, filtered but not flattened
+        EXPECT_LT(worst, 1e-9 * largest) << (region.shape == Region::Shape::Box ? "periodic box" : "pipe");
+    }
+}
