@@ -11,12 +11,13 @@
 #include <numeric>
 #include <sstream>
 
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
+
 namespace pellet {
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 std::uint64_t canonicalKey(ParticleId a, ParticleId b)
 {
@@ -24,6 +25,29 @@ std::uint64_t canonicalKey(ParticleId a, ParticleId b)
 }
 
 } // namespace
+
+std::uint64_t Profile::now()
+{
+#if defined(__x86_64__)
+    return __rdtsc(); // invariant on the machines pellet runs on (constant_tsc, nonstop_tsc)
+#else
+    return std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+
+double Profile::secondsPerTick()
+{
+    static const double perTick = [] {
+        using Clock = std::chrono::steady_clock;
+        const auto t0 = Clock::now();
+        const std::uint64_t k0 = now();
+        while (Clock::now() - t0 < std::chrono::milliseconds(2)) {
+        }
+        const std::uint64_t k1 = now();
+        return std::chrono::duration<double>(Clock::now() - t0).count() / double(k1 - k0);
+    }();
+    return perTick;
+}
 
 const char* Profile::phaseName(int p)
 {
@@ -68,6 +92,7 @@ void World::initialize()
 {
     prepareContactTables();
     rebuildNeighbors(true);
+    mLapStart = Profile::now(); // computeForces laps from here
     computeForces();
 }
 
@@ -503,15 +528,13 @@ template <class F> void dispatch(const ContactModel& m, F&& f)
 
 void World::computeForces()
 {
-    auto t0 = Clock::now();
     const std::size_t n = particles.size();
     std::fill(particles.force.begin(), particles.force.end(), Vec3{});
     std::fill(particles.torque.begin(), particles.torque.end(), Vec3{});
     for (auto& p : plugins)
         if (p->forcePhase() == ForcePhase::Body) p->addForces(*this);
-    profile.seconds[Profile::Plugins] += secondsSince(t0);
+    lap(Profile::Plugins);
 
-    t0 = Clock::now();
     const double dt = settings.dt;
     dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
         pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt, settings.periodic, mPassedThrough);
@@ -526,21 +549,19 @@ void World::computeForces()
         particles.force[i] = f;
         particles.torque[i] = t;
     });
-    profile.seconds[Profile::Contacts] += secondsSince(t0);
+    lap(Profile::Contacts);
 
-    t0 = Clock::now();
     if (!walls.empty()) {
         dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
             mWallLoads =
                 wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt, mPassedThrough);
         });
     }
-    profile.seconds[Profile::Walls] += secondsSince(t0);
+    lap(Profile::Walls);
 
-    t0 = Clock::now();
     for (auto& p : plugins)
         if (p->forcePhase() == ForcePhase::AfterContacts) p->addForces(*this);
-    profile.seconds[Profile::Plugins] += secondsSince(t0);
+    lap(Profile::Plugins);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -643,17 +664,15 @@ bool World::stepFailed(bool finite)
 
 bool World::advance()
 {
-    auto t0 = Clock::now();
+    mLapStart = Profile::now();
     double maxDisplacement2 = 0.0;
     if (!firstHalfKick(maxDisplacement2)) return stepFailed(false);
     for (auto& wall : walls) wall->move(settings.dt);
-    profile.seconds[Profile::Integrate] += secondsSince(t0);
-
+    lap(Profile::Integrate);
     const double halfSkin = 0.5 * settings.skin;
     if (maxDisplacement2 > halfSkin * halfSkin) {
-        t0 = Clock::now();
         rebuildNeighbors(true);
-        profile.seconds[Profile::Neighbors] += secondsSince(t0);
+        lap(Profile::Neighbors);
     }
 
     try {
@@ -663,20 +682,18 @@ bool World::advance()
         return false;
     }
 
-    t0 = Clock::now();
     const bool finite = secondHalfKick();
-    profile.seconds[Profile::Integrate] += secondsSince(t0);
+    lap(Profile::Integrate);
     time += settings.dt;
     ++step;
     if (!finite || mPassedThrough) return stepFailed(finite);
-    t0 = Clock::now();
     try {
         for (auto& p : plugins) p->afterStep(*this);
     } catch (const StepFailure& e) {
         mFailure = "step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + e.what();
         return false;
     }
-    profile.seconds[Profile::Plugins] += secondsSince(t0);
+    lap(Profile::Plugins);
     return true;
 }
 

@@ -130,7 +130,7 @@ public:
     const std::vector<double>& voidFraction() const override
     {
         settle();
-        return mStepEpsCurrent;
+        return newestVoidFraction();
     }
     const std::vector<Vec3>& velocity() const override
     {
@@ -168,7 +168,7 @@ public:
         PointFields f;
         f.points = &mCellCenters;
         f.pointVolume = &mCellVolumes;
-        f.scalars = {{"void_fraction", &mStepEpsCurrent}};
+        f.scalars = {{"void_fraction", &newestVoidFraction()}};
         if (!mFields.turbulentKineticEnergy.empty())
             f.scalars.insert(f.scalars.end(), {{"turbulent_kinetic_energy", &mFields.turbulentKineticEnergy},
                                                {"dissipation_rate", &mFields.dissipationRate}});
@@ -204,7 +204,6 @@ public:
         mEpsPrevious = mEpsCurrent = mVoids->voidFraction();
         mModel->initialize(*mGrid, mFluid, w.time, mFields);
         prepareSampling(mSampledPressureGradient, mSampledViscousStress);
-        mStepEpsCurrent = mEpsCurrent;
         if (mSettings.overlap) mFluidVelocity = mFields.velocity;
         mLastFluidStep = w.step;
         // On one core the overlapped step runs in turn: the same results, no thread.
@@ -342,13 +341,12 @@ private:
         }
         mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
-        mVoids->map(mStepPositions, mStepRadii); // timed inside: deposit and filter
-        mStepEpsPrevious.swap(mStepEpsCurrent);
-        mStepEpsCurrent = mVoids->voidFraction();
+        mVoids->map(mStepPositions, mStepRadii);  // timed inside: deposit and filter
+        mStepEpsCurrent = mVoids->voidFraction(); // the step's start is the installed mEpsCurrent
         mStepClipped = mVoids->clippedCells();
 
         t0 = Clock::now();
-        ExchangeState exchange{&mStepEpsCurrent, &mStepEpsPrevious, nullptr, nullptr, nullptr};
+        ExchangeState exchange{&mStepEpsCurrent, &mEpsCurrent, nullptr, nullptr, nullptr};
         (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
         if (!mStepDragCoefficient.empty()) exchange.dragCoefficient = &mCellK;
         mStepReport = mModel->advance(*mGrid, mFluid, mStepTime - mStepInterval, mStepInterval, exchange, mFields);
@@ -363,6 +361,7 @@ private:
                     throw StepFailure("the " + mModel->name() + " fluid model produced a non-finite field in cell " +
                                       std::to_string(c) + " at z = " + std::to_string(mGrid->center(c).z) + " m");
         prepareSampling(mStepSampledPressureGradient, mStepSampledViscousStress);
+        if (mSettings.overlap) mStepFluidVelocity = mFields.velocity;
     }
 
     /// The solved step becomes what the particles sample (rethrows the step's failure).
@@ -371,10 +370,10 @@ private:
         settle();
         mStepPending = false;
         mEpsPrevious.swap(mEpsCurrent);
-        mEpsCurrent = mStepEpsCurrent;
+        mEpsCurrent.swap(mStepEpsCurrent);
         mSampledPressureGradient.swap(mStepSampledPressureGradient);
         mSampledViscousStress.swap(mStepSampledViscousStress);
-        if (mSettings.overlap) mFluidVelocity = mFields.velocity; // the next step will change mFields
+        if (mSettings.overlap) mFluidVelocity.swap(mStepFluidVelocity);
         if (mStepClipped > 0) {
             ++mClipEvents;
             if (mClipEvents == 1 || mClipEvents % 1000 == 0)
@@ -386,6 +385,9 @@ private:
         ++mFluidSteps;
         publish(w, mStepReport);
     }
+
+    /// The void fraction of the newest solved step: still the step's while it is pending.
+    const std::vector<double>& newestVoidFraction() const { return mStepPending ? mStepEpsCurrent : mEpsCurrent; }
 
     /// Waits for a fluid step running on the worker.
     void settle() const
@@ -500,11 +502,13 @@ private:
     // The fluid step being solved: its inputs, captured from the particles, and its results.
     double mStepInterval = 0.0, mStepTime = 0.0;
     std::vector<Vec3> mStepPositions, mStepSampledPressureGradient, mStepSampledViscousStress;
-    std::vector<double> mStepRadii, mStepDragCoefficient, mStepEpsPrevious, mStepEpsCurrent;
+    std::vector<double> mStepRadii, mStepDragCoefficient, mStepEpsCurrent;
     std::size_t mStepClipped = 0;
     ModelReport mStepReport;
     bool mStepPending = false;
-    std::vector<Vec3> mFluidVelocity; ///< overlap: the fluid velocity the particles sample
+    /// Overlap: the fluid velocity the particles sample, and the solved step's copy of it (the
+    /// next step changes mFields); copied on the fluid's thread, swapped in on the particles'.
+    std::vector<Vec3> mFluidVelocity, mStepFluidVelocity;
     std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
     std::uint64_t mDemSteps = 0;
     std::size_t mParticles = 0;

@@ -405,7 +405,7 @@ int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int
                   << " loop_s=" << r.loopSeconds << " particle_steps_per_s=" << ps / r.loopSeconds
                   << " contact_evals_per_s=" << r.meanTouchingPairs * double(r.steps) / r.loopSeconds;
         for (int p = 0; p < Profile::Count; ++p)
-            std::cout << " ns_" << Profile::phaseName(p) << "=" << 1e9 * r.profile.seconds[std::size_t(p)] / ps;
+            std::cout << " ns_" << Profile::phaseName(p) << "=" << 1e9 * r.profile.seconds(p) / ps;
         std::cout << " ns_total=" << 1e9 * r.loopSeconds / ps << " peak_mem_MB=" << double(u.ru_maxrss) / 1024.0
                   << " neighbor_builds=" << r.neighborBuilds << " contacts_final=" << r.finalTouchingPairs
                   << " pairs_listed_final=" << r.finalListedPairs << " ke_final=" << r.finalKineticEnergy
@@ -475,7 +475,7 @@ int run(const std::string& path, const std::string& out, const std::string& rest
         }
         std::cout << "  neighbour builds   " << w.profile.neighborBuilds << "\n  phases [s]        ";
         for (int p = 0; p < Profile::Count; ++p)
-            std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds[std::size_t(p)];
+            std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds(p);
         std::cout << "\n  state hash         " << hex(w.stateHash()) << "\n";
         if (sc.hasOutput)
             std::cout << "  output             "

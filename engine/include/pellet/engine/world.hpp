@@ -29,10 +29,15 @@ struct EngineSettings {
     Periodic periodic;        ///< periodic axes of the box (none by default)
 };
 
-/// Wall-clock seconds spent in each phase of the step.
+/// Wall-clock time spent in each phase of the step, in ticks of the cheapest steady clock (the
+/// CPU's time-stamp counter: about 10 ns a read here against 25 ns for steady_clock, which at
+/// eight reads a step was 7 % of a 100-particle step).
 struct Profile {
     enum Phase { Neighbors, Contacts, Walls, Integrate, Plugins, Count };
-    std::array<double, Count> seconds{};
+    std::array<std::uint64_t, Count> ticks{};
+    double seconds(int phase) const { return double(ticks[std::size_t(phase)]) * secondsPerTick(); }
+    static std::uint64_t now();
+    static double secondsPerTick(); ///< calibrated once per process against steady_clock
     std::uint64_t neighborBuilds = 0;
     static const char* phaseName(int p);
 };
@@ -110,6 +115,13 @@ private:
     bool secondHalfKick();
     /// Sets failure() for a state that stopped being finite or a sphere passing through.
     bool stepFailed(bool finite);
+    /// Charges the time since the last lap to a phase.
+    void lap(Profile::Phase phase)
+    {
+        const std::uint64_t t = Profile::now();
+        profile.ticks[phase] += t - mLapStart;
+        mLapStart = t;
+    }
 
     PairList mPairs;
     std::vector<WallContactColumn> mWallContacts;
@@ -118,6 +130,7 @@ private:
     std::unique_ptr<Kernels> mKernels; // the contact coefficient table and dispatch
     std::optional<std::string> mFailure;
     std::atomic<bool> mPassedThrough{false}; // set by the contact kernels: the step blew up
+    std::uint64_t mLapStart = 0;
 };
 
 } // namespace pellet
