@@ -23,6 +23,11 @@ find_package(ZLIB REQUIRED)
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
+# pellet never reads errno after a math call; without this, every sqrt carries a cold call to
+# the library for negative arguments, and that call's clobbered registers make GCC spill the
+# contact kernels' live values to the stack (register pressure, not the square root, was their cost).
+add_compile_options(-fno-math-errno)
+
 add_library(pellet_warnings INTERFACE)
 target_compile_options(pellet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
                        $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>

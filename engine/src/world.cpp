@@ -432,6 +432,68 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
     });
 }
 
+/// One wall's contacts over its candidates (every particle if the wall moved since the list was
+/// built). Templated on the wall's final type, so that its geometry is inlined into the loop.
+template <NormalLaw N, NormalDamping D, RollingLaw R, class W>
+WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, const CoefficientTable& coeff,
+                      const ContactModel& model, double dt, std::atomic<bool>& passedThrough)
+{
+    const bool listed = wall.displacement() == c.displacementAtBuild;
+    const std::size_t count = listed ? c.candidates.size() : P.size();
+    const Vec3 wallVelocity = wall.velocity();
+    const std::uint16_t wallMaterial = wall.material();
+    return deterministicReduce(
+        count, WallLoad{},
+        [&](const IndexRange& range, WallLoad l) {
+            for (std::size_t k = range.begin(); k != range.end(); ++k) {
+                const std::size_t i = listed ? c.candidates[k] : k;
+                double delta;
+                Vec3 n;
+                if (!wall.touch(P.position[i], P.radius[i], delta, n)) {
+                    if (c.overlap[i] != 0.0) { // the contact just opened
+                        c.history[i] = {};
+                        c.force[i] = {};
+                        c.overlap[i] = c.normalForce[i] = 0.0;
+                    }
+                    continue;
+                }
+                if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
+                // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
+                // benchmarks (angular momentum is not conserved at a wall anyway).
+                const double a = P.radius[i];
+                ContactGeometry g;
+                g.overlap = delta;
+                g.normal = n;
+                g.vRel = P.velocity[i] - wallVelocity - cross(a * P.omega[i], n);
+                g.omegaRel = P.omega[i];
+                g.rEff = P.radius[i];
+                g.mEff = P.mass[i];
+                g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
+                const ContactForce f =
+                    evaluateContact<N, D, R>(model, coeff(P.material[i], wallMaterial), g, c.history[i], dt);
+                P.force[i] += f.force;
+                P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
+                c.force[i] = f.force;
+                c.overlap[i] = delta;
+                c.normalForce[i] = f.normalForce;
+                c.normal[i] = n;
+                const Vec3 fnVec = f.normalForce * n;
+                l.normal -= fnVec;
+                l.tangential -= f.force - fnVec;
+                l.normalMagnitude += f.normalForce;
+                ++l.contacts;
+            }
+            return l;
+        },
+        [](WallLoad a, const WallLoad& b) {
+            a.normal += b.normal;
+            a.tangential += b.tangential;
+            a.normalMagnitude += b.normalMagnitude;
+            a.contacts += b.contacts;
+            return a;
+        });
+}
+
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique_ptr<Wall>>& walls,
                                  std::vector<WallContactColumn>& cols, const CoefficientTable& coeff,
@@ -441,61 +503,16 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
     // forces in wall order, so the sums do not depend on the lists.
     std::vector<WallLoad> loads(walls.size());
     for (std::size_t w = 0; w < walls.size(); ++w) {
-        WallContactColumn& c = cols[w];
-        const bool listed = walls[w]->displacement() == c.displacementAtBuild;
-        const std::size_t count = listed ? c.candidates.size() : P.size();
-        loads[w] = deterministicReduce(
-            count, WallLoad{},
-            [&](const IndexRange& range, WallLoad l) {
-                for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                    const std::size_t i = listed ? c.candidates[k] : k;
-                    {
-                        double delta;
-                        Vec3 n;
-                        if (!walls[w]->touch(P.position[i], P.radius[i], delta, n)) {
-                            if (c.overlap[i] != 0.0) { // the contact just opened
-                                c.history[i] = {};
-                                c.force[i] = {};
-                                c.overlap[i] = c.normalForce[i] = 0.0;
-                            }
-                            continue;
-                        }
-                        if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
-                        // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
-                        // benchmarks (angular momentum is not conserved at a wall anyway).
-                        const double a = P.radius[i];
-                        ContactGeometry g;
-                        g.overlap = delta;
-                        g.normal = n;
-                        g.vRel = P.velocity[i] - walls[w]->velocity() - cross(a * P.omega[i], n);
-                        g.omegaRel = P.omega[i];
-                        g.rEff = P.radius[i];
-                        g.mEff = P.mass[i];
-                        g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
-                        const ContactForce f = evaluateContact<N, D, R>(
-                            model, coeff(P.material[i], walls[w]->material()), g, c.history[i], dt);
-                        P.force[i] += f.force;
-                        P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
-                        c.force[i] = f.force;
-                        c.overlap[i] = delta;
-                        c.normalForce[i] = f.normalForce;
-                        c.normal[i] = n;
-                        const Vec3 fnVec = f.normalForce * n;
-                        l.normal -= fnVec;
-                        l.tangential -= f.force - fnVec;
-                        l.normalMagnitude += f.normalForce;
-                        ++l.contacts;
-                    }
-                }
-                return l;
-            },
-            [](WallLoad a, const WallLoad& b) {
-                a.normal += b.normal;
-                a.tangential += b.tangential;
-                a.normalMagnitude += b.normalMagnitude;
-                a.contacts += b.contacts;
-                return a;
-            });
+        const Wall* wall = walls[w].get();
+        auto run = [&](const auto& typed) {
+            loads[w] = wallContacts<N, D, R>(P, typed, cols[w], coeff, model, dt, passedThrough);
+        };
+        if (const auto* plane = dynamic_cast<const PlaneWall*>(wall))
+            run(*plane);
+        else if (const auto* cylinder = dynamic_cast<const CylinderWall*>(wall))
+            run(*cylinder);
+        else
+            run(*wall);
     }
     return loads;
 }

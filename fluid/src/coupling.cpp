@@ -251,7 +251,10 @@ public:
                 mEpsP[i] = 1.0, mRe[i] = 1e-12, mSlipTarget[i] = P.velocity[i];
                 continue;
             }
-            const double eps = (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * sample(s, mEpsCurrent);
+            // Each field sampled is a cache miss per corner here (the fluid's thread wrote it):
+            // only what is not known to be zero or weighted out is read.
+            const double epsNow = sample(s, mEpsCurrent);
+            const double eps = alpha == 1.0 ? epsNow : (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * epsNow;
             const Vec3 u = sample(s, fluidVelocity);
             mEpsP[i] = eps;
             mRe[i] = std::max(1e-12, mFluid.density * mD[i] * eps * norm(u - P.velocity[i]) / mFluid.viscosity);
@@ -259,7 +262,7 @@ public:
             const double v = volume(P.radius[i]);
             Vec3 f;
             if (mSettings.forces.pressureGradient) f -= v * sample(s, mSampledPressureGradient);
-            if (mSettings.forces.viscousStress) f += v * sample(s, mSampledViscousStress);
+            if (mSettings.forces.viscousStress && mViscousStressSampled) f += v * sample(s, mSampledViscousStress);
             P.force[i] += f;
             if (mSettings.holdBetweenFluidSteps) mHeldForce[P.id[i]] = f;
         }
@@ -373,6 +376,7 @@ private:
         mEpsCurrent.swap(mStepEpsCurrent);
         mSampledPressureGradient.swap(mStepSampledPressureGradient);
         mSampledViscousStress.swap(mStepSampledViscousStress);
+        mViscousStressSampled = mStepViscousStressSampled;
         if (mSettings.overlap) mFluidVelocity.swap(mStepFluidVelocity);
         if (mStepClipped > 0) {
             ++mClipEvents;
@@ -433,10 +437,12 @@ private:
         auto t0 = Clock::now();
         const double filterBefore = mVoids->filterSeconds();
         adjoint(mFields.pressureGradient, pressureGradient);
-        if (mSettings.forces.viscousStress && hasNonZero(mFields.viscousStress))
+        const bool stress = mSettings.forces.viscousStress && hasNonZero(mFields.viscousStress);
+        if (stress)
             adjoint(mFields.viscousStress, viscousStress);
         else
             viscousStress.assign(mGrid->size(), Vec3{});
+        (&viscousStress == &mSampledViscousStress ? mViscousStressSampled : mStepViscousStressSampled) = stress;
         mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
     }
     /// A layered model's fields are uniform over each layer: their adjoint is the 1D filter.
@@ -504,6 +510,7 @@ private:
     std::vector<Vec3> mStepPositions, mStepSampledPressureGradient, mStepSampledViscousStress;
     std::vector<double> mStepRadii, mStepDragCoefficient, mStepEpsCurrent;
     std::size_t mStepClipped = 0;
+    bool mViscousStressSampled = false, mStepViscousStressSampled = false; ///< whether it is non-zero anywhere
     ModelReport mStepReport;
     bool mStepPending = false;
     /// Overlap: the fluid velocity the particles sample, and the solved step's copy of it (the
