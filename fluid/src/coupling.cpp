@@ -24,6 +24,7 @@
 #include <numbers>
 #include <optional>
 #include <thread>
+#include <type_traits>
 
 #include <tbb/global_control.h>
 
@@ -178,7 +179,7 @@ public:
         return f;
     }
 
-    void setup(World& w, bool /*restarting*/) override
+    void setup(World& w, bool restarting) override
     {
         auto& P = w.particles;
         const double dmax = 2.0 * *std::max_element(P.radius.begin(), P.radius.end());
@@ -206,12 +207,125 @@ public:
         prepareSampling(mSampledPressureGradient, mSampledViscousStress);
         if (mSettings.overlap) mFluidVelocity = mFields.velocity;
         mLastFluidStep = w.step;
+        ModelReport report{0.0, mFluid.superficialVelocity(w.time), 0};
+        if (restarting && mRestored) {
+            PluginState saved = std::move(*mRestored);
+            mRestored.reset();
+            report = restore(saved);
+        }
         // On one core the overlapped step runs in turn: the same results, no thread.
         if (mSettings.overlap && tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1)
             mWorker.emplace();
-        publish(w, ModelReport{0.0, mFluid.superficialVelocity(w.time), 0});
+        publish(w, report);
     }
 
+    // The state a restart needs to continue bitwise (docs/fluid.md, "Restarts"): the fields the
+    // particles sample and the held forces (the implicit drag's columns are the particles'), the fluid step's cadence,
+    // the model's fields, an overlapped step's solved results, and the positions of the last
+    // map (whose weights spread the next exchange).
+    PluginState saveState() const override
+    {
+        settle();
+        PluginState s;
+        s["counters"] = {double(mLastFluidStep),
+                         double(mFluidSteps),
+                         double(mClipEvents),
+                         double(mDemSteps),
+                         double(mParticles),
+                         double(mResample),
+                         double(mStepPending),
+                         double(mStepClipped),
+                         double(mViscousStressSampled),
+                         double(mStepViscousStressSampled),
+                         mStepInterval,
+                         mStepTime};
+        s["step_report"] = {mStepReport.pressureDrop, mStepReport.superficialVelocity, double(mStepReport.iterations),
+                            mStepReport.continuityResidual};
+        s["eps_previous"] = mEpsPrevious, s["eps_current"] = mEpsCurrent, s["step_eps_current"] = mStepEpsCurrent;
+        s["step_radii"] = mStepRadii;
+        s["turbulent_kinetic_energy"] = mFields.turbulentKineticEnergy;
+        s["dissipation_rate"] = mFields.dissipationRate;
+        for (const auto& [name, v] : vectorState(*this)) s[name] = flatten(*v);
+        for (auto& [name, v] : mModel->saveState()) s["model." + name] = std::move(v);
+        return s;
+    }
+
+    void loadState(PluginState state) override { mRestored = std::move(state); }
+
+private:
+    /// The Vec3 columns of the state, by name (the same list saves and restores them).
+    template <class Self>
+    using StateColumn = std::conditional_t<std::is_const_v<Self>, const std::vector<Vec3>, std::vector<Vec3>>;
+    template <class Self> static std::vector<std::pair<std::string, StateColumn<Self>*>> vectorState(Self& self)
+    {
+        return {{"sampled_pressure_gradient", &self.mSampledPressureGradient},
+                {"sampled_viscous_stress", &self.mSampledViscousStress},
+                {"step_sampled_pressure_gradient", &self.mStepSampledPressureGradient},
+                {"step_sampled_viscous_stress", &self.mStepSampledViscousStress},
+                {"fluid_velocity", &self.mFluidVelocity},
+                {"step_fluid_velocity", &self.mStepFluidVelocity},
+                {"velocity", &self.mFields.velocity},
+                {"pressure_gradient", &self.mFields.pressureGradient},
+                {"viscous_stress", &self.mFields.viscousStress},
+                {"held_force", &self.mHeldForce},
+                {"step_positions", &self.mStepPositions},
+                {"mean_drag", &self.mMeanDrag},
+                {"exchanged_drag", &self.mExchangedDrag}};
+    }
+    static std::vector<double> flatten(const std::vector<Vec3>& v)
+    {
+        std::vector<double> out;
+        out.reserve(3 * v.size());
+        for (const auto& x : v) out.insert(out.end(), {x.x, x.y, x.z});
+        return out;
+    }
+    static std::vector<Vec3> unflatten(const std::vector<double>& v)
+    {
+        std::vector<Vec3> out(v.size() / 3);
+        for (std::size_t k = 0; k < out.size(); ++k) out[k] = {v[3 * k], v[3 * k + 1], v[3 * k + 2]};
+        return out;
+    }
+
+    /// Puts a saved state back (after setup built the grid); returns the report to publish.
+    ModelReport restore(PluginState& s)
+    {
+        auto column = [&](const char* name, std::size_t size) -> std::vector<double>& {
+            auto it = s.find(name);
+            if (it == s.end() || (size != 0 && it->second.size() != size))
+                throw SetupError(std::string("[fluid]: the checkpoint's fluid state has no valid '") + name +
+                                 "' (written by another scene?)");
+            return it->second;
+        };
+        const std::vector<double>& c = column("counters", 12);
+        mLastFluidStep = std::uint64_t(c[0]), mFluidSteps = std::uint64_t(c[1]), mClipEvents = std::uint64_t(c[2]);
+        mDemSteps = std::uint64_t(c[3]), mParticles = std::size_t(c[4]), mResample = c[5] != 0.0;
+        mStepPending = c[6] != 0.0, mStepClipped = std::size_t(c[7]);
+        mViscousStressSampled = c[8] != 0.0, mStepViscousStressSampled = c[9] != 0.0;
+        mStepInterval = c[10], mStepTime = c[11];
+        const std::vector<double>& r = column("step_report", 4);
+        mStepReport = ModelReport{r[0], r[1], int(r[2])};
+        mStepReport.continuityResidual = r[3];
+        const std::size_t cells = mGrid->size();
+        mEpsPrevious = column("eps_previous", cells), mEpsCurrent = column("eps_current", cells);
+        mStepEpsCurrent = column("step_eps_current", 0);
+        mStepRadii = column("step_radii", 0);
+        mFields.turbulentKineticEnergy = column("turbulent_kinetic_energy", 0);
+        mFields.dissipationRate = column("dissipation_rate", 0);
+        for (const auto& [name, v] : vectorState(*this)) *v = unflatten(column(name.c_str(), 0));
+        PluginState model;
+        for (auto& [name, v] : s)
+            if (name.rfind("model.", 0) == 0) model[name.substr(6)] = v;
+        try {
+            mModel->restoreState(model);
+        } catch (const std::runtime_error& e) {
+            throw SetupError(std::string("[fluid]: ") + e.what());
+        }
+        // The weights of the last map, for the next exchange.
+        if (!mStepPositions.empty()) mVoids->map(mStepPositions, mStepRadii);
+        return mStepReport;
+    }
+
+public:
     void addForces(World& w) override
     {
         const auto t0 = Clock::now();
@@ -513,6 +627,7 @@ private:
     bool mViscousStressSampled = false, mStepViscousStressSampled = false; ///< whether it is non-zero anywhere
     ModelReport mStepReport;
     bool mStepPending = false;
+    std::optional<PluginState> mRestored; ///< a restart's state, until setup() puts it back
     /// Overlap: the fluid velocity the particles sample, and the solved step's copy of it (the
     /// next step changes mFields); copied on the fluid's thread, swapped in on the particles'.
     std::vector<Vec3> mFluidVelocity, mStepFluidVelocity;

@@ -2,6 +2,7 @@
 // The interface between the coupling and a fluid model (docs/fluid.md, "Fluid models").
 // The coupling owns the grid, the void fraction and the exchange; a model turns them into
 // the cell fields the particles feel.
+#include "pellet/engine/plugin.hpp"
 #include "pellet/engine/vec3.hpp"
 #include "pellet/fluid/grid.hpp"
 
@@ -66,6 +67,10 @@ public:
     virtual bool usesDragCoefficient() const { return false; }
     /// Sets the fields at time t (fluid at rest or the initial inflow).
     virtual void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) = 0;
+    /// The model's own state beyond the fields, for a checkpoint, and its restore (after
+    /// initialize()): a restarted run then continues bitwise.
+    virtual PluginState saveState() const { return {}; }
+    virtual void restoreState(const PluginState& /*state*/) {}
     /// Advances the fluid from t to t + dt.
     virtual ModelReport advance(const Grid& grid, const FluidProperties& fluid, double t, double dt,
                                 const ExchangeState& exchange, CellFields& fields) = 0;

@@ -6,14 +6,48 @@
 #include "pellet/plugins/builtin.hpp"
 
 #include <cmath>
+#include <sstream>
 
 namespace pellet {
 
 namespace {
 
-constexpr std::uint32_t kCheckpointFormat = 2;
+constexpr std::uint32_t kCheckpointFormat = 3; // 3: plugins' own state
 
 std::vector<std::uint16_t> widen(const std::vector<std::uint8_t>& v) { return {v.begin(), v.end()}; }
+
+/// /plugins/NAME holds one dataset per column and the column names as an attribute.
+void writePluginStates(hid_t f, const World& w)
+{
+    auto group = h5::createGroup(f, "plugins");
+    for (const auto& p : w.plugins) {
+        const PluginState state = p->saveState();
+        if (state.empty()) continue;
+        const std::string name(p->name());
+        if (h5::exists(group, name)) throw std::runtime_error("two plugins named '" + name + "' carry state");
+        auto g = h5::createGroup(group, name);
+        std::string columns;
+        for (const auto& [column, values] : state) {
+            h5::write(g, column, values);
+            columns += (columns.empty() ? "" : "\n") + column;
+        }
+        h5::attribute(g, "columns", columns);
+    }
+}
+
+void readPluginStates(hid_t f, World& w)
+{
+    auto group = h5::openGroup(f, "plugins");
+    for (auto& p : w.plugins) {
+        const std::string name(p->name());
+        if (!h5::exists(group, name)) continue;
+        auto g = h5::openGroup(group, name);
+        PluginState state;
+        std::istringstream columns(h5::readStringAttribute(g, "columns"));
+        for (std::string column; std::getline(columns, column);) state[column] = h5::read<double>(g, column);
+        p->loadState(std::move(state));
+    }
+}
 
 } // namespace
 
@@ -48,6 +82,11 @@ void writeCheckpoint(const World& w, const std::filesystem::path& path)
         h5::write(s, "material", P.material);
         h5::write(s, "flags", widen(P.flags));
         h5::write(s, "reference_position", w.pairs().referencePosition);
+        if (P.hasImplicitForce()) { // a plugin's (the fluid's drag), enabled again by its setup
+            h5::write(s, "implicit_coefficient", P.implicitForce.coefficient);
+            h5::write(s, "implicit_target", P.implicitForce.target);
+            h5::write(s, "implicit_impulse", P.implicitForce.impulse);
+        }
 
         const auto saved = w.savedContacts();
         std::vector<std::uint32_t> a, b;
@@ -82,6 +121,7 @@ void writeCheckpoint(const World& w, const std::filesystem::path& path)
             h5::write(g, "stiffness", ws);
             h5::attribute(g, "displacement", w.walls[k]->displacement());
         }
+        writePluginStates(f, w);
         H5Fflush(f, H5F_SCOPE_GLOBAL);
     }
     std::filesystem::rename(tmp, path);
@@ -122,6 +162,14 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
     for (auto m : P.material)
         if (m >= w.materials.size()) throw std::runtime_error(path.string() + ": material index out of range");
 
+    if (h5::exists(s, "implicit_coefficient")) {
+        P.implicitForce.coefficient = h5::read<double>(s, "implicit_coefficient");
+        P.implicitForce.target = h5::readVec3(s, "implicit_target");
+        P.implicitForce.impulse = h5::readVec3(s, "implicit_impulse");
+        if (P.implicitForce.coefficient.size() != n || P.implicitForce.target.size() != n ||
+            P.implicitForce.impulse.size() != n)
+            throw std::runtime_error(path.string() + ": implicit-force columns of another length than the particles");
+    }
     w.time = h5::readAttribute<double>(s, "time");
     w.step = h5::readAttribute<std::uint64_t>(s, "step");
     w.run.stage = h5::readAttribute<std::uint64_t>(s, "stage");
@@ -147,6 +195,7 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
         auto& hist = w.wallContactHistory(k);
         for (std::size_t i = 0; i < n; ++i) hist[i] = {wt[i], wr[i], ws[i]};
     }
+    readPluginStates(f, w);
     RestoredState r;
     r.dt = h5::readAttribute<double>(s, "dt");
     r.referencePositions = h5::readVec3(s, "reference_position");

@@ -409,3 +409,78 @@ duration = 2.0
         EXPECT_NEAR(implied, table, 0.02 * table) << name;
     }
 }
+
+// A fluidized run restarted from its checkpoint continues bitwise (docs/fluid.md, "Restarts"):
+// the checkpoint falls between two fluid steps, so it carries the held forces, the implicit
+// drag's impulse of the interval, the fields, and with `overlap` a solved step not yet installed.
+TEST(FluidCoupling, ARestartFromTheCheckpointContinuesBitwise)
+{
+    const std::vector<std::pair<std::string, std::string>> models = {
+        {"plug", ""}, {"axial", ""}, {"volume_averaged", ""}, {"volume_averaged", "turbulence = \"k_epsilon\"\n"}};
+    for (const auto& [model, keys] : models)
+        for (const bool overlap : {false, true}) {
+            const std::string name = model + (keys.empty() ? "" : " with " + keys) + (overlap ? ", overlapped" : "");
+            test::TempDir dir("fluid-restart");
+            const std::string text = kMaterials + R"(
+[scene]
+name = "restart"
+[[insert]]
+type = "random"
+count = 40
+material = "glass"
+region = "cylinder"
+center = [0, 0, 0]
+radius = 0.0127
+z_min = 0.0
+z_max = 0.05
+distribution = "discrete"
+diameters = [5.88e-3]
+fractions = [1.0]
+[[wall]]
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "glass"
+[[wall]]
+type = "cylinder"
+axis_point = [0, 0, 0]
+axis = [0, 0, 1]
+radius = 0.0127
+material = "glass"
+[fluid]
+region = "cylinder"
+radius = 0.0127
+bottom = 0.0
+top = 0.1
+cell_size = 5.88e-3
+model = ")" + model + "\"\n" + keys + R"(
+inlet_velocity = 0.1
+ramp_time = 0.02
+coupling_interval = 7
+force_update = "fluid_step"
+overlap = )" + (overlap ? "true" : "false") +
+                                     R"(
+[checkpoint]
+interval = 0.031
+[[stage]]
+duration = 0.05
+)";
+            const auto scene = dir.path / "restart.toml";
+            std::ofstream(scene) << text;
+            RunOptions opt;
+            opt.outputPath = dir.path / "straight.h5";
+            Session straight = runScene(scene, opt);
+            ASSERT_EQ(straight.outcome.status, RunStatus::Completed) << name << ": " << straight.outcome.message;
+            const auto ck = dir.path / "straight.checkpoint.h5";
+            ASSERT_TRUE(std::filesystem::exists(ck)) << name;
+
+            opt.outputPath = dir.path / "resumed.h5";
+            opt.restartFrom = ck;
+            Session resumed = runScene(scene, opt);
+            ASSERT_EQ(resumed.outcome.status, RunStatus::Completed) << name << ": " << resumed.outcome.message;
+            const World &a = *straight.scene.world, &b = *resumed.scene.world;
+            EXPECT_EQ(b.step, a.step) << name;
+            EXPECT_GT(a.particles.implicitForce.coefficient[0], 0.0) << name; // the fluid did act
+            EXPECT_EQ(b.stateHash(), a.stateHash()) << name;
+        }
+}

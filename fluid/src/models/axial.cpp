@@ -87,6 +87,21 @@ public:
         fill(fields);
     }
 
+    // The integrator's state (p' and j interleaved) and its step size.
+    PluginState saveState() const override
+    {
+        const double* y = N_VGetArrayPointer(mY);
+        return {{"y", std::vector<double>(y, y + 2 * L)}, {"last_step", {mArk->lastStep()}}};
+    }
+    void restoreState(const PluginState& s) override
+    {
+        const auto y = s.find("y"), last = s.find("last_step");
+        if (y == s.end() || y->second.size() != std::size_t(2 * L) || last == s.end() || last->second.size() != 1)
+            throw std::runtime_error("the checkpoint's axial state does not match this pipe");
+        std::copy(y->second.begin(), y->second.end(), N_VGetArrayPointer(mY));
+        mArk->setLastStep(last->second[0]);
+    }
+
     ModelReport advance(const Grid& grid, const FluidProperties& fluid, double t, double dt, const ExchangeState& ex,
                         CellFields& fields) override
     {

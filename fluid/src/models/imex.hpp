@@ -61,6 +61,10 @@ public:
         return {int(steps), int(fe + fi), int(lin)};
     }
 
+    /// The step size carried from one fluid step to the next (a checkpoint carries it too).
+    double lastStep() const { return mLastStep; }
+    void setLastStep(double h) { mLastStep = h; }
+
 private:
     std::string mWho;
     ARKRhsFn mExplicit, mImplicit;

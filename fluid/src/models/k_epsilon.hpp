@@ -40,6 +40,8 @@ public:
     const std::vector<double>& wallConductance() const { return mWall; }
     const std::vector<double>& k() const { return mK; }
     const std::vector<double>& epsilon() const { return mE; }
+    /// k, e, nu_t and the wall conductance: what a checkpoint carries.
+    std::array<std::vector<double>*, 4> state() { return {&mK, &mE, &mNut, &mWall}; }
 
 private:
     double inletK(const FluidProperties& fluid, double t) const;

@@ -99,6 +99,48 @@ public:
         updateFields(fields);
     }
 
+    // The velocity, the accumulated pressure and its gradient, the face fluxes, the integrator's
+    // step size and the turbulence fields.
+    PluginState saveState() const override
+    {
+        PluginState s;
+        auto flat = [](const auto& v) {
+            std::vector<double> out;
+            for (const auto& x : v)
+                for (int d = 0; d < 3; ++d) out.push_back(x[d]);
+            return out;
+        };
+        s["u"] = flat(mU), s["grad_p"] = flat(mGradP), s["flux"] = flat(mFlux), s["p"] = mP;
+        s["last_step"] = {mArk->lastStep()};
+        if (mTurbulence) {
+            const auto fields = mTurbulence->state();
+            for (std::size_t k = 0; k < fields.size(); ++k) s["turbulence_" + std::to_string(k)] = *fields[k];
+        }
+        return s;
+    }
+    void restoreState(const PluginState& s) override
+    {
+        const std::size_t n = mU.size();
+        auto column = [&](const std::string& name, std::size_t size) -> const std::vector<double>& {
+            auto it = s.find(name);
+            if (it == s.end() || it->second.size() != size)
+                throw std::runtime_error("the checkpoint's volume_averaged state has no valid '" + name + "'");
+            return it->second;
+        };
+        auto unflat = [&](const std::vector<double>& v, auto& out) {
+            for (std::size_t c = 0; c < n; ++c)
+                for (int d = 0; d < 3; ++d) out[c][d] = v[3 * c + std::size_t(d)];
+        };
+        unflat(column("u", 3 * n), mU), unflat(column("grad_p", 3 * n), mGradP), unflat(column("flux", 3 * n), mFlux);
+        mP = column("p", n);
+        mArk->setLastStep(column("last_step", 1)[0]);
+        if (mTurbulence) {
+            const auto fields = mTurbulence->state();
+            for (std::size_t k = 0; k < fields.size(); ++k)
+                *fields[k] = column("turbulence_" + std::to_string(k), fields[k]->size());
+        }
+    }
+
     static double hydraulicDiameter(const Region& r)
     {
         if (r.shape == Region::Shape::Cylinder) return 2.0 * r.radius;

@@ -7,6 +7,7 @@
 
 #include "pellet/engine/vec3.hpp"
 
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -42,6 +43,10 @@ struct PointFields {
     std::vector<std::pair<std::string, const std::vector<Vec3>*>> vectors;
 };
 
+/// A plugin's own state across a checkpoint: named columns of numbers, which the engine and
+/// the checkpoint file carry without knowing what they mean.
+using PluginState = std::map<std::string, std::vector<double>>;
+
 class Plugin {
 public:
     virtual ~Plugin() = default;
@@ -59,6 +64,11 @@ public:
     virtual void afterStep(World& /*world*/) {}
     /// Once, at the end of the run (also after a failure, with the status).
     virtual void finish(World& /*world*/, RunStatus /*status*/) {}
+    /// What the plugin must carry across a checkpoint so that a restarted run continues bitwise
+    /// (nothing, by default: a plugin whose state follows from the particles').
+    virtual PluginState saveState() const { return {}; }
+    /// A restart's saved state, handed over before setup(world, true).
+    virtual void loadState(PluginState /*state*/) {}
     /// Point fields for the output's snapshots, if the plugin has any.
     virtual std::optional<PointFields> pointFields() const { return std::nullopt; }
 };
