@@ -358,6 +358,11 @@ public:
         mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
         mSlipTarget.resize(n);
         const std::vector<Vec3>& fluidVelocity = mSettings.overlap ? mFluidVelocity : mFields.velocity;
+        const bool layered = mModel->layered();
+        const std::size_t perLayer = mGrid->cellsPerLayer();
+        auto sampleSampled = [&](const Stencil& s, const std::vector<Vec3>& f) {
+            return layered ? sampleByLayer(s, f, perLayer) : sample(s, f);
+        };
         for (std::size_t i = 0; i < n; ++i) {
             const Stencil s = trilinear(*mGrid, P.position[i]);
             mD[i] = 2.0 * P.radius[i];
@@ -375,8 +380,9 @@ public:
             mSlipTarget[i] = u;
             const double v = volume(P.radius[i]);
             Vec3 f;
-            if (mSettings.forces.pressureGradient) f -= v * sample(s, mSampledPressureGradient);
-            if (mSettings.forces.viscousStress && mViscousStressSampled) f += v * sample(s, mSampledViscousStress);
+            if (mSettings.forces.pressureGradient) f -= v * sampleSampled(s, mSampledPressureGradient);
+            if (mSettings.forces.viscousStress && mViscousStressSampled)
+                f += v * sampleSampled(s, mSampledViscousStress);
             P.force[i] += f;
             if (mSettings.holdBetweenFluidSteps) mHeldForce[P.id[i]] = f;
         }
@@ -555,11 +561,12 @@ private:
         if (stress)
             adjoint(mFields.viscousStress, viscousStress);
         else
-            viscousStress.assign(mGrid->size(), Vec3{});
+            viscousStress.assign(mModel->layered() ? std::size_t(mGrid->layers()) : mGrid->size(), Vec3{});
         (&viscousStress == &mSampledViscousStress ? mViscousStressSampled : mStepViscousStressSampled) = stress;
         mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
     }
-    /// A layered model's fields are uniform over each layer: their adjoint is the 1D filter.
+    /// The sampled fields are per cell, or per layer for a layered model, whose fields are
+    /// uniform over each layer: their adjoint is then the 1D filter.
     void adjoint(const std::vector<Vec3>& field, std::vector<Vec3>& sampled)
     {
         if (!mModel->layered()) {
@@ -567,12 +574,9 @@ private:
             return mVoids->adjoint(sampled);
         }
         const std::size_t perLayer = mGrid->cellsPerLayer(), layers = std::size_t(mGrid->layers());
-        mLayerField.resize(layers);
-        for (std::size_t l = 0; l < layers; ++l) mLayerField[l] = field[l * perLayer];
-        mVoids->adjointLayers(mLayerField);
-        sampled.resize(field.size());
-        for (std::size_t l = 0; l < layers; ++l)
-            std::fill_n(sampled.begin() + std::ptrdiff_t(l * perLayer), perLayer, mLayerField[l]);
+        sampled.resize(layers);
+        for (std::size_t l = 0; l < layers; ++l) sampled[l] = field[l * perLayer];
+        mVoids->adjointLayers(sampled);
     }
     /// One vectorisable pass: a sum is finite only if every term is (or it overflowed).
     static bool allFinite(const std::vector<Vec3>& f)
@@ -617,8 +621,8 @@ private:
     std::vector<double> mEpsPrevious, mEpsCurrent, mCellVolumes, mCellK;
     std::vector<Vec3> mCellCenters;
     std::vector<double> mEpsP, mRe, mD, mFhat;
-    std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag, mLayerField, mSampledPressureGradient,
-        mSampledViscousStress;
+    std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag;
+    std::vector<Vec3> mSampledPressureGradient, mSampledViscousStress; ///< per cell, or per layer (layered models)
     // The fluid step being solved: its inputs, captured from the particles, and its results.
     double mStepInterval = 0.0, mStepTime = 0.0;
     std::vector<Vec3> mStepPositions, mStepSampledPressureGradient, mStepSampledViscousStress;

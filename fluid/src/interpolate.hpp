@@ -52,4 +52,15 @@ template <class Field> auto sample(const Stencil& s, const Field& f)
     return out;
 }
 
+/// The same for a field uniform over each layer, given per layer (cells are stored layer by
+/// layer): the same sum, without reading a per-cell copy.
+template <class Field> auto sampleByLayer(const Stencil& s, const Field& perLayer, std::size_t cellsPerLayer)
+{
+    using T = std::decay_t<decltype(perLayer[0])>;
+    T out{};
+    for (int k = 0; k < s.count; ++k)
+        out += s.weight[std::size_t(k)] * perLayer[std::size_t(s.cell[std::size_t(k)]) / cellsPerLayer];
+    return out;
+}
+
 } // namespace pellet::fluid
