@@ -160,6 +160,75 @@ duration = 1.0
     std::cout << "k(1 s) = " << (*k)[centre] << " (model: " << expected << ")\n";
 }
 
+// Developed turbulent pipe flow at Re_D = 2.0e4 (U = 0.8 m/s of water in the D = 25.4 mm pipe):
+// the pressure gradient far from the inlet against Blasius' friction factor f = 0.316 Re^-1/4
+// (smooth pipes, 4e3 < Re < 1e5; dp/dz = f rho U^2 / (2 D) = 334 Pa/m). Cells of D/5: the
+// wall cells' centres sit at y+ of about 110, in the log layer the wall functions assume.
+TEST(KEpsilon, DevelopedPipeFlowHasTheBlasiusPressureGradient)
+{
+    const std::string text = test::kGlass + test::oneSphere(0.01, 0.2e-3, true) + R"(
+[fluid]
+model = "volume_averaged"
+region = "cylinder"
+radius = 0.0127
+bottom = 0.0
+top = 1.2
+cell_size = 5.08e-3
+inlet_velocity = 0.8
+ramp_time = 0.0
+forces = []
+turbulence = "k_epsilon"
+coupling_interval = 50
+[time]
+dt = 1e-4
+accept_large_dt = true
+[[stage]]
+duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
+)";
+    Scene s = loadSceneText(text, "turbulent_pipe.toml", builtinRegistry());
+    prepareScene(s, false);
+    World& w = *s.world;
+    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
+    const auto* fluid = dynamic_cast<const fluid::FluidView*>(w.plugins.back().get());
+    ASSERT_NE(fluid, nullptr);
+    const fluid::Grid& g = fluid->grid();
+    const double U = 0.8, D = 0.0254, rho = 1000.0, Re = U * D / 1e-6;
+    const double blasius = 0.316 * std::pow(Re, -0.25) * rho * U * U / (2.0 * D);
+    // Layer means of dp/dz (hydrostatic part removed) and the mean velocity over the cells
+    // nearest the axis, along the pipe.
+    const std::size_t layers = std::size_t(g.layers()), P = g.cellsPerLayer();
+    double nearest = 1.0;
+    for (std::size_t c = 0; c < P; ++c) nearest = std::min(nearest, std::hypot(g.center(c).x, g.center(c).y));
+    std::vector<double> gradient(layers), weight(layers), centre(layers), count(layers);
+    for (std::size_t c = 0; c < g.size(); ++c) {
+        const auto l = std::size_t(g.layer(c));
+        gradient[l] += g.openFraction()[c] * (fluid->pressureGradient()[c].z + rho * 9.81);
+        weight[l] += g.openFraction()[c];
+        if (std::hypot(g.center(c).x, g.center(c).y) < nearest + 1e-9)
+            centre[l] += fluid->velocity()[c].z, count[l] += 1.0;
+    }
+    // The gradient develops over about 40 D (it dips to 230 Pa/m at 0.6 m, then rises); from
+    // 0.95 m on it is flat to 0.3 %.
+    double developed = 0.0, uCentre = 0.0, n = 0.0;
+    for (std::size_t l = 0; l < layers; ++l) {
+        const double z = g.center(l * P).z;
+        if (std::getenv("PELLET_DEBUG"))
+            std::cout << z << " " << -gradient[l] / weight[l] << " " << centre[l] / count[l] << "\n";
+        if (z > 0.95 && z < 1.15) developed += -gradient[l] / weight[l], uCentre += centre[l] / count[l], n += 1.0;
+    }
+    developed /= n, uCentre /= n;
+    std::cout << "dp/dz " << developed << " Pa/m over z = 0.95-1.15 m (Blasius " << blasius << "), u at r = " << nearest
+              << " m " << uCentre / U << " U\n";
+    // Measured 12.6 % low: the cut cells at the wall (7 % low in laminar flow at 10 cells across,
+    // LaminarPipe above) and equilibrium wall functions on 5 cells across (docs/fluid.md).
+    EXPECT_NEAR(developed, blasius, 0.2 * blasius);
+    // Near the axis, the 1/7 power law u = U (8 15 / 98) (1 - r/R)^(1/7) of smooth pipes at this
+    // Re (Schlichting, Boundary-Layer Theory, ch. 20): 1.17 U at these cells' radius, r = 0.28 R (measured
+    // 1.19 U; Poiseuille would give 1.84 U).
+    const double powerLaw = U * 120.0 / 98.0 * std::pow(1.0 - nearest / 0.0127, 1.0 / 7.0);
+    EXPECT_NEAR(uCentre, powerLaw, 0.05 * powerLaw);
+}
+
 // A frozen bed of 1 mm spheres in a viscous liquid (mu = 0.1 Pa s): the drag rate beta dt_f/(rho
 // eps) is about 3, past the explicit limit of 2. With the drag's dependence on u implicit the
 // predictor converges in a third of the GMRES iterations and the pressure drop is Ergun's
