@@ -38,6 +38,38 @@ const std::string kMaterials = test::kGlassInContact + R"(
 acceleration = [0, 0, -9.81]
 )";
 
+/// count spheres of 5.88 mm poured into the bottom 5 cm of the reference pipe, with its walls.
+std::string glassInPipe(int count)
+{
+    return R"(
+[[insert]]
+type = "random"
+count = )" +
+           std::to_string(count) +
+           R"(
+material = "glass"
+region = "cylinder"
+center = [0, 0, 0]
+radius = 0.0127
+z_min = 0.0
+z_max = 0.05
+distribution = "discrete"
+diameters = [5.88e-3]
+fractions = [1.0]
+[[wall]]
+type = "plane"
+point = [0, 0, 0]
+normal = [0, 0, 1]
+material = "glass"
+[[wall]]
+type = "cylinder"
+axis_point = [0, 0, 0]
+axis = [0, 0, 1]
+radius = 0.0127
+material = "glass"
+)";
+}
+
 } // namespace
 
 TEST(FluidCoupling, SingleSphereReachesTheSchillerNaumannTerminalVelocity)
@@ -222,30 +254,8 @@ TEST(FluidCoupling, OutputHoldsTheCellFieldsAndTheSolidVolume)
     const std::string text = kMaterials + R"(
 [scene]
 name = "fields"
-[[insert]]
-type = "random"
-count = 30
-material = "glass"
-region = "cylinder"
-center = [0, 0, 0]
-radius = 0.0127
-z_min = 0.0
-z_max = 0.05
-distribution = "discrete"
-diameters = [5.88e-3]
-fractions = [1.0]
-[[wall]]
-type = "plane"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-material = "glass"
-[[wall]]
-type = "cylinder"
-axis_point = [0, 0, 0]
-axis = [0, 0, 1]
-radius = 0.0127
-material = "glass"
-)" + test::plugInPipe(0.1) + R"(cell_size = 2.94e-3
+)" + glassInPipe(30) + test::plugInPipe(0.1) +
+                             R"(cell_size = 2.94e-3
 inlet_velocity = 0.05
 ramp_time = 0.0
 [output]
@@ -424,29 +434,7 @@ TEST(FluidCoupling, ARestartFromTheCheckpointContinuesBitwise)
             const std::string text = kMaterials + R"(
 [scene]
 name = "restart"
-[[insert]]
-type = "random"
-count = 40
-material = "glass"
-region = "cylinder"
-center = [0, 0, 0]
-radius = 0.0127
-z_min = 0.0
-z_max = 0.05
-distribution = "discrete"
-diameters = [5.88e-3]
-fractions = [1.0]
-[[wall]]
-type = "plane"
-point = [0, 0, 0]
-normal = [0, 0, 1]
-material = "glass"
-[[wall]]
-type = "cylinder"
-axis_point = [0, 0, 0]
-axis = [0, 0, 1]
-radius = 0.0127
-material = "glass"
+)" + glassInPipe(40) + R"(
 [fluid]
 region = "cylinder"
 radius = 0.0127

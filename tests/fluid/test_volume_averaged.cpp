@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <numbers>
+#include <stdexcept>
 #include <string>
 #include <utility>
 
@@ -38,6 +39,24 @@ accept_large_dt = true
 duration = 1.0
 )";
 
+/// Runs a scene text through its stages (the World stays in the returned Scene).
+Scene runText(const std::string& text, const char* name)
+{
+    Scene s = loadSceneText(text, name, builtinRegistry());
+    prepareScene(s, false);
+    const RunOutcome o = runStages(*s.world, s.stages, false, {});
+    if (o.status != RunStatus::Completed) throw std::runtime_error(std::string(name) + ": " + o.message);
+    return s;
+}
+
+/// The scene's fluid (the last plugin of the scenes here).
+const fluid::FluidView& fluidOf(const Scene& s)
+{
+    const auto* fluid = dynamic_cast<const fluid::FluidView*>(s.world->plugins.back().get());
+    if (!fluid) throw std::runtime_error("the scene's last plugin is not the fluid");
+    return *fluid;
+}
+
 } // namespace
 
 /// The steady Poiseuille flow conserves mass, so the grad-div term must leave it unchanged
@@ -55,12 +74,9 @@ TEST_P(LaminarPipe, FlowIsPoiseuille)
 {
     std::string text = kEmptyPipe;
     text.replace(text.find("forces = []"), 11, "forces = []\n" + GetParam().keys);
-    Scene s = loadSceneText(text, "pipe.toml", builtinRegistry());
-    prepareScene(s, false);
-    World& w = *s.world;
-    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
-    const auto* fluid = dynamic_cast<const fluid::FluidView*>(w.plugins.back().get());
-    ASSERT_NE(fluid, nullptr);
+    const Scene s = runText(text, "pipe.toml");
+    const World& w = *s.world;
+    const fluid::FluidView* fluid = &fluidOf(s);
     const fluid::Grid& g = fluid->grid();
     const double R = 0.0127, U = 0.01;
     // Axial velocity at mid-height against 2 U (1 - r^2/R^2), over the cells that are whole.
@@ -185,12 +201,8 @@ accept_large_dt = true
 [[stage]]
 duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
 )";
-    Scene s = loadSceneText(text, "turbulent_pipe.toml", builtinRegistry());
-    prepareScene(s, false);
-    World& w = *s.world;
-    ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
-    const auto* fluid = dynamic_cast<const fluid::FluidView*>(w.plugins.back().get());
-    ASSERT_NE(fluid, nullptr);
+    const Scene s = runText(text, "turbulent_pipe.toml");
+    const fluid::FluidView* fluid = &fluidOf(s);
     const fluid::Grid& g = fluid->grid();
     const double U = 0.8, D = 0.0254, rho = 1000.0, Re = U * D / 1e-6;
     const double blasius = 0.316 * std::pow(Re, -0.25) * rho * U * U / (2.0 * D);
