@@ -129,7 +129,9 @@ void VoidFraction::map(std::span<const Vec3> position, std::span<const double> r
     mDeposit.start.assign(1, 0);
     mDeposit.cell.clear();
     mDeposit.weight.clear();
-    std::fill(mSolid.begin(), mSolid.end(), 0.0);
+    // Only the last map's window can hold solid: cleared there, eps updated there and in the new one.
+    std::fill(mSolid.begin() + std::ptrdiff_t(mTouched.first), mSolid.begin() + std::ptrdiff_t(mTouched.second), 0.0);
+    const auto before = mTouched;
     for (std::size_t p = 0; p < position.size(); ++p) {
         depositParticle(position[p], radius[p]);
         const double v = 4.0 / 3.0 * std::numbers::pi * radius[p] * radius[p] * radius[p];
@@ -140,9 +142,15 @@ void VoidFraction::map(std::span<const Vec3> position, std::span<const double> r
     t0 = Clock::now();
     if (mSettings.scheme == VoidScheme::Diffusion) filter(mSolid, mWarmVolume);
     mFilterSeconds += since(t0);
+    mTouched = {0, 0};
+    if (!mDeposit.cell.empty()) {
+        const Window w = window();
+        mTouched = {std::size_t(w.first) * mGrid.cellsPerLayer(), std::size_t(w.last + 1) * mGrid.cellsPerLayer()};
+    }
+    const std::size_t from = std::min(before.first, mTouched.first), to = std::max(before.second, mTouched.second);
     mClipped = 0;
-    mMinimum = 1.0;
-    for (std::size_t c = 0; c < mSolid.size(); ++c) {
+    mMinimum = 1.0; // the cells outside both windows hold no solid: eps = 1
+    for (std::size_t c = from; c < to; ++c) {
         const double eps = 1.0 - mSolid[c] / mGrid.openVolume(c);
         mClipped += eps < mSettings.minVoidFraction;
         mMinimum = std::min(mMinimum, eps);

@@ -10,6 +10,7 @@
 #include <span>
 #include <string>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace pellet::fluid {
@@ -99,6 +100,8 @@ private:
     std::vector<Vec3> mUnitPoints; // equal-volume points of the unit sphere (divided, big)
     Deposit mDeposit;
     std::vector<double> mSolid, mEps;
+    /// The cells [first, second) the last map's deposit and filter may have touched (its window).
+    std::pair<std::size_t, std::size_t> mTouched{0, 0};
     std::size_t mClipped = 0;
     double mMinimum = 1.0;
     double mDepositSeconds = 0.0, mFilterSeconds = 0.0;

@@ -71,6 +71,10 @@ public:
     {
         mSnapshotEvery = std::max<std::uint64_t>(1, std::uint64_t(std::llround(mSnapshotInterval / w.settings.dt)));
         mSeriesEvery = std::max<std::uint64_t>(1, std::uint64_t(std::llround(mSeriesInterval / w.settings.dt)));
+        // The next multiples of the intervals (a restart starts between them); a comparison a
+        // step, not two 64-bit divisions.
+        mNextSnapshot = (w.step / mSnapshotEvery + 1) * mSnapshotEvery;
+        mNextSeries = (w.step / mSeriesEvery + 1) * mSeriesEvery;
         h5::attribute(h5::openGroup(mFile, "pellet"), "dt", w.settings.dt);
         sample(w);
         snapshot(w);
@@ -78,8 +82,14 @@ public:
 
     void afterStep(World& w) override
     {
-        if (w.step % mSeriesEvery == 0) sample(w);
-        if (w.step % mSnapshotEvery == 0) snapshot(w);
+        if (w.step >= mNextSeries) {
+            sample(w);
+            mNextSeries += mSeriesEvery;
+        }
+        if (w.step >= mNextSnapshot) {
+            snapshot(w);
+            mNextSnapshot += mSnapshotEvery;
+        }
     }
 
     void finish(World& w, RunStatus status) override
@@ -365,7 +375,7 @@ private:
     double mSnapshotInterval, mSeriesInterval;
     bool mContacts;
     std::int64_t mFieldsEvery;
-    std::uint64_t mSnapshotEvery = 1, mSeriesEvery = 1, mLastSnapshotStep = 0;
+    std::uint64_t mSnapshotEvery = 1, mSeriesEvery = 1, mLastSnapshotStep = 0, mNextSnapshot = 0, mNextSeries = 0;
     h5::Handle mFile;
     std::vector<Sample> mSeries;
     std::vector<SnapshotInfo> mSnapshots;

@@ -170,6 +170,30 @@ TEST(VoidFraction, OneParticleIntegratesToItsVolumeAnywhereAlsoAcrossTheWall)
     }
 }
 
+// A map updates only the cells of its window and of the last one: a particle that moved far
+// away leaves no solid and a void fraction of exactly 1 behind.
+TEST(VoidFraction, AParticleThatMovedAwayLeavesNothingBehind)
+{
+    const Grid g(pipe(0.0127, 0.0, 0.3), 2.94e-3);
+    VoidSettings s;
+    s.filterLength = 5.88e-3; // a window of 4 b = 2.4 cm on each side of the deposit
+    VoidFraction vf(g, s);
+    const std::vector<double> radius{2.94e-3};
+    vf.map(std::vector<Vec3>{{0.0, 0.0, 0.03}}, radius);
+    const std::vector<double> first = vf.solidVolume();
+    vf.map(std::vector<Vec3>{{0.0, 0.0, 0.25}}, radius);
+    double solid = 0.0, left = 0.0;
+    for (std::size_t c = 0; c < g.size(); ++c) {
+        solid += vf.solidVolume()[c];
+        if (first[c] > 0.0) {
+            left += vf.solidVolume()[c];
+            EXPECT_EQ(vf.voidFraction()[c], 1.0) << "cell " << c;
+        }
+    }
+    EXPECT_NEAR(solid, sphereVolume(2.94e-3), 1e-13 * sphereVolume(2.94e-3));
+    EXPECT_EQ(left, 0.0);
+}
+
 TEST(VoidFraction, AParticleCrossingCellsGivesASmoothVoidFraction)
 {
     // eps of a fixed cell while a sphere moves along x in steps of h/20: the filtered scheme

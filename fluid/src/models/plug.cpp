@@ -33,7 +33,7 @@ public:
         const double U = fluid.superficialVelocity(t + dt);
         fields.velocity.resize(n);
         fields.pressureGradient.resize(n);
-        fields.viscousStress.assign(n, Vec3{});
+        if (fields.viscousStress.size() != n) fields.viscousStress.assign(n, Vec3{}); // none, ever
         ModelReport report;
         report.superficialVelocity = U;
         // Cells are stored layer by layer: layer l is the index range [l perLayer, (l+1) perLayer).
