@@ -153,7 +153,7 @@ public:
         t.model = mCosts.model;
         t.predictor = mCosts.predictor;
         t.pressure = mCosts.pressure;
-        t.interpolation = mCosts.interpolation;
+        t.interpolation = double(mInterpolationTicks) * Profile::secondsPerTick();
         t.predictorEvaluations = mCosts.predictorEvaluations;
         t.pressureIterations = mCosts.pressureIterations;
         t.fluidSteps = mFluidSteps;
@@ -328,13 +328,13 @@ private:
 public:
     void addForces(World& w) override
     {
-        const auto t0 = Clock::now();
+        const std::uint64_t t0 = Profile::now(); // every step: the cheap clock
         if (mSettings.holdBetweenFluidSteps && !mResample && mParticles == w.particles.size())
             addHeldForces(w.particles);
         else
             addFluidForces(w);
         mResample = false;
-        mCosts.interpolation += since(t0);
+        mInterpolationTicks += Profile::now() - t0;
         ++mDemSteps;
     }
 
@@ -636,12 +636,12 @@ private:
     /// next step changes mFields); copied on the fluid's thread, swapped in on the particles'.
     std::vector<Vec3> mFluidVelocity, mStepFluidVelocity;
     std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
-    std::uint64_t mDemSteps = 0;
+    std::uint64_t mDemSteps = 0, mInterpolationTicks = 0;
     std::size_t mParticles = 0;
     bool mResample = true;
     std::vector<Vec3> mHeldForce; ///< explicit fluid force by particle id (held between fluid steps)
     struct {
-        double model = 0, exchange = 0, predictor = 0, pressure = 0, interpolation = 0;
+        double model = 0, exchange = 0, predictor = 0, pressure = 0;
         std::uint64_t predictorEvaluations = 0, pressureIterations = 0;
     } mCosts;                              ///< wall seconds of the phases and their work counts
     mutable std::optional<Worker> mWorker; ///< last: its thread stops before the state it uses goes
