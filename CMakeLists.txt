@@ -27,6 +27,10 @@ include(CMakePackageConfigHelpers)
 # the library for negative arguments, and that call's clobbered registers make GCC spill the
 # contact kernels' live values to the stack (register pressure, not the square root, was their cost).
 add_compile_options(-fno-math-errno)
+# Nor does it read the floating-point exception flags; without this, GCC may not compute a
+# division or square root that a select then discards, and the contact law (written with
+# selects) would not vectorise over its batch of contacts.
+add_compile_options(-fno-trapping-math)
 
 add_library(pellet_warnings INTERFACE)
 target_compile_options(pellet_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

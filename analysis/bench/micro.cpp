@@ -1,10 +1,12 @@
-// Google Benchmark micro-benchmarks of the hot kernels: one contact force evaluation, a step of
-// a dense bed (list build amortised, forces, integration), a list build with the initial
-// forces, and a step of a contact-free gas (integration and overheads only).
+// Google Benchmark micro-benchmarks of the hot kernels: one contact force evaluation (alone and
+// in the kernels' SIMD batches), a step of a dense bed (list build amortised, forces,
+// integration), a list build with the initial forces, and a step of a contact-free gas
+// (integration and overheads only).
 // Note: Debian's libbenchmark is built without NDEBUG and says so (build-notes P12).
 
 #include "lattice_bed.hpp"
 
+#include "pellet/engine/contact_batch.hpp"
 #include "pellet/engine/world.hpp"
 
 #include <benchmark/benchmark.h>
@@ -44,6 +46,38 @@ void BM_HertzContact(benchmark::State& state)
     state.SetItemsProcessed(state.iterations() * std::int64_t(g.size()));
 }
 BENCHMARK(BM_HertzContact);
+
+/// The same contacts through the batched law of the kernels (SIMD lanes).
+void BM_HertzContactBatch(benchmark::State& state)
+{
+    MaterialTable m;
+    m.add({"g", 5e6, 0.3, 2500});
+    m.setInteraction(0, 0, {0.5, 0.5, 0.0});
+    const ContactModel model;
+    const CoefficientTable table(m, model);
+    std::mt19937 rng(1);
+    std::uniform_real_distribution<double> u(-1, 1);
+    using Batch = ContactBatch<RollingLaw::None>;
+    std::vector<Batch> batches(1024 / Batch::kWidth);
+    for (auto& b : batches)
+        for (int k = 0; k < Batch::kWidth; ++k) {
+            ContactGeometry c;
+            c.overlap = 1e-6 * (1.5 + u(rng));
+            c.normal = {0, 0, 1};
+            c.vRel = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
+            c.rEff = 2.5e-4;
+            c.mEff = 6.5e-7;
+            b.setGeometry(b.add(table(0, 0), {}), c);
+        }
+    for (auto _ : state) {
+        for (auto& b : batches) {
+            b.evaluate<NormalLaw::Hertz, NormalDamping::Viscoelastic>(model, 1e-5);
+            benchmark::DoNotOptimize(b.fx);
+        }
+    }
+    state.SetItemsProcessed(state.iterations() * std::int64_t(batches.size() * Batch::kWidth));
+}
+BENCHMARK(BM_HertzContactBatch);
 
 void BM_StepDenseBed(benchmark::State& state)
 {

@@ -1,5 +1,6 @@
 #include "pellet/engine/world.hpp"
 
+#include "pellet/engine/contact_batch.hpp"
 #include "pellet/engine/parallel.hpp"
 
 #include <algorithm>
@@ -369,66 +370,127 @@ void World::restoreHistory(const std::vector<SavedContact>& saved)
 
 namespace {
 
+/// Partners are gathered from all over the store: their columns are fetched a few pairs ahead,
+/// so that the misses overlap instead of stalling one pair each.
+constexpr std::size_t kPrefetchAhead = 8;
+
+/// The raw inputs of a batch of particle pairs, from which their contact geometry is computed
+/// in SIMD lanes (the square root and the divisions of each pair were half of its scalar cost).
+template <RollingLaw R> struct PairGeometry {
+    static constexpr int kWidth = ContactBatch<R>::kWidth;
+    std::uint32_t pair[kWidth]{}, first[kWidth]{};
+    double dx[kWidth]{}, dy[kWidth]{}, dz[kWidth]{}, ri[kWidth]{}, rj[kWidth]{}, mi[kWidth]{}, mj[kWidth]{};
+    double dvx[kWidth]{}, dvy[kWidth]{}, dvz[kWidth]{};
+    double wix[kWidth]{}, wiy[kWidth]{}, wiz[kWidth]{}, wjx[kWidth]{}, wjy[kWidth]{}, wjz[kWidth]{};
+    double armFirst[kWidth]{}, armSecond[kWidth]{}; ///< branch lengths a_i, a_j (outputs)
+
+    void set(int k, std::uint32_t p, std::uint32_t i, const Vec3& d, const ParticleStore& P, std::uint32_t j)
+    {
+        pair[k] = p, first[k] = i;
+        dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
+        ri[k] = P.radius[i], rj[k] = P.radius[j], mi[k] = P.mass[i], mj[k] = P.mass[j];
+        const Vec3 dv = P.velocity[i] - P.velocity[j], wi = P.omega[i], wj = P.omega[j];
+        dvx[k] = dv.x, dvy[k] = dv.y, dvz[k] = dv.z;
+        wix[k] = wi.x, wiy[k] = wi.y, wiz[k] = wi.z, wjx[k] = wj.x, wjy[k] = wj.y, wjz[k] = wj.z;
+    }
+    bool passesThrough(int k, const ContactBatch<R>& b) const { return b.overlap[k] > std::min(ri[k], rj[k]); }
+
+    void computeInto(ContactBatch<R>& b)
+    {
+#pragma GCC ivdep // b is not this
+        for (int k = 0; k < kWidth; ++k) {
+            const Vec3 d{dx[k], dy[k], dz[k]}, wi{wix[k], wiy[k], wiz[k]}, wj{wjx[k], wjy[k], wjz[k]};
+            const double rsum = ri[k] + rj[k];
+            const double dist = std::sqrt(norm2(d));
+            const Vec3 n = d * (1.0 / dist);
+            const double delta = rsum - dist;
+            // Branch lengths to the centre of the contact area: they add up to the distance,
+            // which keeps the angular momentum exact.
+            armFirst[k] = ri[k] - 0.5 * delta, armSecond[k] = rj[k] - 0.5 * delta;
+            ContactGeometry g;
+            g.overlap = delta;
+            g.normal = n;
+            g.vRel = Vec3{dvx[k], dvy[k], dvz[k]} - cross(armFirst[k] * wi + armSecond[k] * wj, n);
+            g.omegaRel = wi - wj;
+            g.rEff = ri[k] * rj[k] / rsum;
+            g.mEff = mi[k] * mj[k] / (mi[k] + mj[k]);
+            if constexpr (R != RollingLaw::None) {
+                const double ii = 1.4 * mi[k] * ri[k] * ri[k], ij = 1.4 * mj[k] * rj[k] * rj[k];
+                g.rollInertia = ii * ij / (ii + ij);
+            }
+            b.setGeometry(k, g);
+        }
+    }
+};
+
 /// Evaluates every listed pair. The first member's sums are accumulated here, pair by pair in
 /// list order, onto its body forces; the second member's share is left on the pair for the
 /// transposed gather (forces on j are then summed in the same order for any thread count).
+/// Touching pairs are picked out one by one; their geometry and the law are evaluated a batch
+/// at a time (contact_batch.hpp).
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model, double dt,
                 const Periodic& periodic, std::atomic<bool>& passedThrough)
 {
     const bool wraps = periodic.any();
-    forEachIndex(P.size(), [&](std::size_t i) {
-        const Vec3 xi = P.position[i], vi = P.velocity[i], wi = P.omega[i];
-        const double ri = P.radius[i], mi = P.mass[i];
-        Vec3 fi = P.force[i], ti = P.torque[i];
-        for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
-            const std::uint32_t j = L.partner[p];
-            const Vec3 d = wraps ? periodic.image(xi - P.position[j]) : xi - P.position[j];
-            const double rsum = ri + P.radius[j];
-            const double dist2 = norm2(d);
-            if (dist2 >= rsum * rsum) {
-                // Open contacts hold zeros; write only when one opens, to spare memory traffic.
-                if (L.overlap[p] != 0.0) {
-                    L.history[p] = {};
-                    L.force[p] = L.torqueSecond[p] = {};
-                    L.overlap[p] = L.normalForce[p] = 0.0;
+    auto separation = [&](std::size_t i, std::uint32_t j) {
+        return wraps ? periodic.image(P.position[i] - P.position[j]) : P.position[i] - P.position[j];
+    };
+    const std::size_t pairCount = L.pairCount();
+    forEachRange(P.size(), [&](const IndexRange& range) {
+        // Scratch kept per thread: 4 kB of lanes, not cleared at every call of a small scene.
+        thread_local ContactBatch<R> batch;
+        thread_local PairGeometry<R> geometry;
+        batch.count = 0;
+        auto flush = [&] {
+            geometry.computeInto(batch);
+            batch.template evaluate<N, D>(model, dt);
+            for (int k = 0; k < batch.count; ++k) {
+                const std::uint32_t p = geometry.pair[k], i = geometry.first[k];
+                // An overlap above half the smaller diameter is no contact any law resolves: the
+                // step blew up (a sphere is passing through another or through a wall).
+                if (geometry.passesThrough(k, batch)) passedThrough.store(true, std::memory_order_relaxed);
+                const Vec3 f = batch.force(k), m = batch.rollingTorque(k);
+                const Vec3 nxf = cross(batch.normal(k), f);
+                P.force[i] += f;
+                P.torque[i] += -geometry.armFirst[k] * nxf + m;
+                L.force[p] = f;
+                L.torqueSecond[p] = -geometry.armSecond[k] * nxf - m;
+                L.overlap[p] = batch.overlap[k];
+                L.normalForce[p] = batch.fn[k];
+                L.history[p] = batch.history(k);
+            }
+            batch.count = 0;
+        };
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            const double ri = P.radius[i];
+            for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
+                if (p + kPrefetchAhead < pairCount) {
+                    const std::uint32_t ahead = L.partner[p + kPrefetchAhead];
+                    __builtin_prefetch(&P.position[ahead]);
+                    __builtin_prefetch(&P.velocity[ahead]);
+                    __builtin_prefetch(&P.omega[ahead]);
+                    __builtin_prefetch(&P.radius[ahead]);
+                    __builtin_prefetch(&P.mass[ahead]);
                 }
-                continue;
+                const std::uint32_t j = L.partner[p];
+                const double rsum = ri + P.radius[j];
+                const Vec3 d = separation(i, j);
+                if (norm2(d) >= rsum * rsum) {
+                    // Open contacts hold zeros; write only when one opens, to spare memory traffic.
+                    if (L.overlap[p] != 0.0) {
+                        L.history[p] = {};
+                        L.force[p] = L.torqueSecond[p] = {};
+                        L.overlap[p] = L.normalForce[p] = 0.0;
+                    }
+                    continue;
+                }
+                const int k = batch.add(coeff(P.material[i], P.material[j]), L.history[p]);
+                geometry.set(k, p, std::uint32_t(i), d, P, j);
+                if (batch.full()) flush();
             }
-            const double rj = P.radius[j], mj = P.mass[j];
-            const double dist = std::sqrt(dist2);
-            const Vec3 n = d * (1.0 / dist);
-            const double delta = rsum - dist;
-            // An overlap above half the smaller diameter is no contact any law resolves: the step blew up
-            // (a sphere is passing through another or through a wall).
-            if (delta > std::min(ri, rj)) passedThrough.store(true, std::memory_order_relaxed);
-            // Branch lengths to the centre of the contact area: they add up to the distance,
-            // which keeps the angular momentum exact.
-            const double ai = ri - 0.5 * delta, aj = rj - 0.5 * delta;
-            const Vec3 wj = P.omega[j];
-            ContactGeometry g;
-            g.overlap = delta;
-            g.normal = n;
-            g.vRel = vi - P.velocity[j] - cross(ai * wi + aj * wj, n);
-            g.omegaRel = wi - wj;
-            g.rEff = ri * rj / rsum;
-            g.mEff = mi * mj / (mi + mj);
-            if constexpr (R != RollingLaw::None) {
-                const double ii = 1.4 * mi * ri * ri, ij = 1.4 * mj * rj * rj;
-                g.rollInertia = ii * ij / (ii + ij);
-            }
-            const ContactForce f =
-                evaluateContact<N, D, R>(model, coeff(P.material[i], P.material[j]), g, L.history[p], dt);
-            const Vec3 nxf = cross(n, f.force);
-            fi += f.force;
-            ti += -ai * nxf + f.rollingTorque;
-            L.force[p] = f.force;
-            L.torqueSecond[p] = -aj * nxf - f.rollingTorque;
-            L.overlap[p] = delta;
-            L.normalForce[p] = f.normalForce;
         }
-        P.force[i] = fi;
-        P.torque[i] = ti;
+        if (batch.count > 0) flush();
     });
 }
 
@@ -445,6 +507,31 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
     return deterministicReduce(
         count, WallLoad{},
         [&](const IndexRange& range, WallLoad l) {
+            thread_local ContactBatch<R> batch; // scratch kept per thread, as the pair kernel's
+            batch.count = 0;
+            std::uint32_t particle[ContactBatch<R>::kWidth];
+            auto flush = [&] {
+                batch.template evaluate<N, D>(model, dt);
+                for (int k = 0; k < batch.count; ++k) {
+                    const std::uint32_t i = particle[k];
+                    const Vec3 f = batch.force(k), n = batch.normal(k);
+                    P.force[i] += f;
+                    // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
+                    // benchmarks (angular momentum is not conserved at a wall anyway).
+                    P.torque[i] += -P.radius[i] * cross(n, f) + batch.rollingTorque(k);
+                    c.force[i] = f;
+                    c.overlap[i] = batch.overlap[k];
+                    c.normalForce[i] = batch.fn[k];
+                    c.normal[i] = n;
+                    c.history[i] = batch.history(k);
+                    const Vec3 fnVec = batch.fn[k] * n;
+                    l.normal -= fnVec;
+                    l.tangential -= f - fnVec;
+                    l.normalMagnitude += batch.fn[k];
+                    ++l.contacts;
+                }
+                batch.count = 0;
+            };
             for (std::size_t k = range.begin(); k != range.end(); ++k) {
                 const std::size_t i = listed ? c.candidates[k] : k;
                 double delta;
@@ -458,31 +545,21 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
                     continue;
                 }
                 if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
-                // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
-                // benchmarks (angular momentum is not conserved at a wall anyway).
                 const double a = P.radius[i];
                 ContactGeometry g;
                 g.overlap = delta;
                 g.normal = n;
                 g.vRel = P.velocity[i] - wallVelocity - cross(a * P.omega[i], n);
                 g.omegaRel = P.omega[i];
-                g.rEff = P.radius[i];
+                g.rEff = a;
                 g.mEff = P.mass[i];
-                g.rollInertia = 1.4 * P.mass[i] * P.radius[i] * P.radius[i];
-                const ContactForce f =
-                    evaluateContact<N, D, R>(model, coeff(P.material[i], wallMaterial), g, c.history[i], dt);
-                P.force[i] += f.force;
-                P.torque[i] += -a * cross(n, f.force) + f.rollingTorque;
-                c.force[i] = f.force;
-                c.overlap[i] = delta;
-                c.normalForce[i] = f.normalForce;
-                c.normal[i] = n;
-                const Vec3 fnVec = f.normalForce * n;
-                l.normal -= fnVec;
-                l.tangential -= f.force - fnVec;
-                l.normalMagnitude += f.normalForce;
-                ++l.contacts;
+                g.rollInertia = 1.4 * P.mass[i] * a * a;
+                const int lane = batch.add(coeff(P.material[i], wallMaterial), c.history[i]);
+                batch.setGeometry(lane, g);
+                particle[lane] = std::uint32_t(i);
+                if (batch.full()) flush();
             }
+            if (batch.count > 0) flush();
             return l;
         },
         [](WallLoad a, const WallLoad& b) {

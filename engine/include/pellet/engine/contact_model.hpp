@@ -90,16 +90,19 @@ struct ContactForce {
 };
 
 /// Projects a history vector onto the current tangent plane and keeps its length, so that a
-/// spring carried by a rotating contact neither grows nor shrinks (as LIGGGHTS does).
+/// spring carried by a rotating contact neither grows nor shrinks (as LIGGGHTS does). A zero
+/// vector, or one along n, becomes zero.
 inline Vec3 rotateOntoPlane(const Vec3& h, const Vec3& n)
 {
     const double before = norm2(h);
-    if (before == 0.0) return h;
-    Vec3 p = h - dot(h, n) * n;
+    const Vec3 p = h - dot(h, n) * n;
     const double after = norm2(p);
-    return after > 0.0 ? p * std::sqrt(before / after) : Vec3{};
+    return p * (after > 0.0 ? std::sqrt(before / after) : 0.0);
 }
 
+/// The law for one contact. Written with selects instead of branches (both sides of each test
+/// are computed), so that the batched kernels evaluate it over several contacts in SIMD lanes
+/// (contact_batch.hpp) and no contact pays for a mispredicted branch.
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 inline ContactForce evaluateContact(const ContactModel& model, const PairCoefficients& c, const ContactGeometry& g,
                                     ContactHistory& h, double dt)
@@ -134,22 +137,19 @@ inline ContactForce evaluateContact(const ContactModel& model, const PairCoeffic
     // While the contact stiffens, the spring's displacement is scaled so that its force does not
     // grow without work (kt xi with a growing kt would create energy at grazing impacts); while
     // it softens, the force falls with kt (dissipative), as Mindlin's unloading.
-    Vec3 xi = rotateOntoPlane(h.tangential, n);
-    if (h.stiffness > 0.0 && kt > h.stiffness) xi *= h.stiffness / kt;
+    const double stiffening = h.stiffness > 0.0 && kt > h.stiffness ? h.stiffness / kt : 1.0;
+    const Vec3 spring = rotateOntoPlane(h.tangential, n) * stiffening + vt * dt;
     h.stiffness = kt;
-    h.tangential = xi + vt * dt;
-    Vec3 ft = -kt * h.tangential;
+    const Vec3 ftSpring = -kt * spring;
     const double ftMax = c.friction * std::abs(fn);
-    const double spring2 = norm2(ft);
-    if (spring2 > ftMax * ftMax) {
-        const double ratio = ftMax / std::sqrt(spring2);
-        ft *= ratio;
-        h.tangential *= ratio;
-    } else {
-        ft -= c.tangentialDampingFactor * rootKM * vt;
-        const double total2 = norm2(ft);
-        if (total2 > ftMax * ftMax) ft *= ftMax / std::sqrt(total2);
-    }
+    const double spring2 = norm2(ftSpring);
+    const bool slides = spring2 > ftMax * ftMax;
+    const double slideRatio = slides ? ftMax / std::sqrt(spring2) : 1.0;
+    const Vec3 damped = ftSpring - c.tangentialDampingFactor * rootKM * vt;
+    const double damped2 = norm2(damped);
+    const double cap = damped2 > ftMax * ftMax ? ftMax / std::sqrt(damped2) : 1.0;
+    const Vec3 ft = slides ? ftSpring * slideRatio : damped * cap;
+    h.tangential = spring * slideRatio;
 
     Vec3 rollingTorque;
     if constexpr (R != RollingLaw::None) {
@@ -159,19 +159,18 @@ inline ContactForce evaluateContact(const ContactModel& model, const PairCoeffic
             const double w = norm(wr);
             // Never reverse the relative rolling within one step: that is the chatter of the
             // plain constant-torque model at rest.
-            if (w > 0.0) rollingTorque = -(std::min(mMax, g.rollInertia * w / dt) / w) * wr;
+            rollingTorque = -(w > 0.0 ? std::min(mMax, g.rollInertia * w / dt) / w : 0.0) * wr;
         } else {
             const double kr = 2.25 * normalStiffness * c.rollingFriction * c.rollingFriction * g.rEff * g.rEff;
-            h.rolling = rotateOntoPlane(h.rolling, n) + wr * dt;
-            rollingTorque = -kr * h.rolling;
-            const double m2 = norm2(rollingTorque);
-            if (m2 > mMax * mMax) { // fully mobilised: plastic, no viscous part (Ai et al. 2011)
-                const double ratio = mMax / std::sqrt(m2);
-                rollingTorque *= ratio;
-                h.rolling *= ratio;
-            } else {
-                rollingTorque -= model.rollingDamping * 2.0 * std::sqrt(g.rollInertia * kr) * wr;
-            }
+            const Vec3 rolled = rotateOntoPlane(h.rolling, n) + wr * dt;
+            const Vec3 elastic = -kr * rolled;
+            const double m2 = norm2(elastic);
+            // Fully mobilised: plastic, no viscous part (Ai et al. 2011).
+            const bool plastic = m2 > mMax * mMax;
+            const double ratio = plastic ? mMax / std::sqrt(m2) : 1.0;
+            const Vec3 viscous = elastic - model.rollingDamping * 2.0 * std::sqrt(g.rollInertia * kr) * wr;
+            rollingTorque = plastic ? elastic * ratio : viscous;
+            h.rolling = rolled * ratio;
         }
     }
     return {fn * n + ft, rollingTorque, fn};

@@ -1,7 +1,7 @@
 #pragma once
 /// @file parallel.hpp
 /// The parallel patterns pellet uses, all independent of the number of threads:
-/// - forEachIndex: a loop whose iterations write disjoint entries (no reduction at all);
+/// - forEachIndex / forEachRange: a loop whose iterations write disjoint entries (no reduction);
 /// - deterministicReduce / deterministicSum: a reduction whose tree is fixed by a constant
 ///   chunk size (tbb::parallel_deterministic_reduce splits a range the same way whatever runs
 ///   it), so floating-point sums are bitwise reproducible;
@@ -20,15 +20,20 @@ namespace pellet {
 inline constexpr std::size_t kParallelGrain = 256;
 using IndexRange = tbb::blocked_range<std::size_t>;
 
+/// body(range) for ranges that partition 0..n (how depends on the scheduler).
+template <class F> void forEachRange(std::size_t n, F&& body)
+{
+    if (n <= kParallelGrain)
+        body(IndexRange(0, n, kParallelGrain));
+    else
+        tbb::parallel_for(IndexRange(0, n, kParallelGrain), body);
+}
+
 template <class F> void forEachIndex(std::size_t n, F&& f)
 {
-    auto chunk = [&](const IndexRange& r) {
+    forEachRange(n, [&](const IndexRange& r) {
         for (std::size_t i = r.begin(); i != r.end(); ++i) f(i);
-    };
-    if (n <= kParallelGrain)
-        chunk(IndexRange(0, n, kParallelGrain));
-    else
-        tbb::parallel_for(IndexRange(0, n, kParallelGrain), chunk);
+    });
 }
 
 /// body(range, partial) -> partial; join(a, b) -> a + b in a tree fixed by n alone.
