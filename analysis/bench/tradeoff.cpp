@@ -261,12 +261,22 @@ int main(int argc, char** argv)
         md << "| " << s.label << " | " << b.nsPerParticleStep << " | " << b.maxOverlap << " |\n";
         std::cerr << s.label << ": " << b.nsPerParticleStep << " ns\n";
     }
+    // Timing differences of a few per cent are within this machine's noise; the words follow the
+    // measured sign, so that the text never claims what the rows do not show.
+    auto change = [](double pc) {
+        std::ostringstream c;
+        c << std::setprecision(3) << (pc >= 0.0 ? "cost " : "saved ") << std::abs(pc) << " %";
+        return c.str();
+    };
+    const double fastestSkin = *std::min_element(boxNs.begin(), boxNs.begin() + 4);
+    const double fastestOrder = std::min({boxNs[1], boxNs[4], boxNs[5], boxNs[6]});
     md << "\nThe skin and the reordering change no result (the same overlaps, bed and restitution in every row) "
-       << "and only the time: never reordering cost " << pct(never.pipe.wall, def.pipe.wall)
-       << " % on the pipe, whose spheres start unordered (and saved " << -pct(boxNs[4], boxNs[1])
-       << " % on the box, whose file is already in lattice order); a skin of 0.5 d costs " << pct(boxNs[3], boxNs[1])
-       << " % on the box over 0.1 d. pellet's defaults, a skin of 0.1 of the largest diameter and reordering every "
-       << "20 list builds, are within a few per cent of the fastest setting of each.\n";
+       << "and only the time: never reordering " << change(pct(never.pipe.wall, def.pipe.wall))
+       << " on the pipe, whose spheres start unordered (and " << change(pct(boxNs[4], boxNs[1]))
+       << " on the box, whose file is already in lattice order); a skin of 0.5 d " << change(pct(boxNs[3], boxNs[1]))
+       << " on the box over 0.1 d. pellet's defaults, a skin of 0.1 of the largest diameter and reordering every "
+       << "20 list builds, are " << pct(boxNs[1], fastestSkin) << " % above the fastest skin and "
+       << pct(boxNs[1], fastestOrder) << " % above the fastest reordering on the box (the same run for both).\n";
     std::ofstream out(argv[1]);
     out << md.str();
     return out ? 0 : 1;

@@ -12,6 +12,8 @@
 #include <numeric>
 #include <sstream>
 
+#include <tbb/parallel_sort.h>
+
 #if defined(__x86_64__)
 #include <x86intrin.h>
 #endif
@@ -93,7 +95,9 @@ void World::initialize()
 {
     prepareContactTables();
     rebuildNeighbors(true);
-    mLapStart = Profile::now(); // computeForces laps from here
+    mLapStart = Profile::now();                                        // computeForces laps from here
+    std::fill(particles.force.begin(), particles.force.end(), Vec3{}); // in a step, the first kick zeroes them
+    std::fill(particles.torque.begin(), particles.torque.end(), Vec3{});
     computeForces();
 }
 
@@ -141,7 +145,8 @@ std::vector<SavedContact> World::savedContacts() const
             out.push_back({std::min(a, b), std::max(a, b), h});
         }
     }
-    std::sort(out.begin(), out.end(), [](const SavedContact& x, const SavedContact& y) {
+    // The keys are unique, so the parallel sort's result is the one order whatever the threads.
+    tbb::parallel_sort(out.begin(), out.end(), [](const SavedContact& x, const SavedContact& y) {
         return canonicalKey(x.idA, x.idB) < canonicalKey(y.idA, y.idB);
     });
     return out;
@@ -623,8 +628,6 @@ template <class F> void dispatch(const ContactModel& m, F&& f)
 void World::computeForces()
 {
     const std::size_t n = particles.size();
-    std::fill(particles.force.begin(), particles.force.end(), Vec3{});
-    std::fill(particles.torque.begin(), particles.torque.end(), Vec3{});
     for (auto& p : plugins)
         if (p->forcePhase() == ForcePhase::Body) p->addForces(*this);
     lap(Profile::Plugins);
@@ -706,9 +709,12 @@ bool World::firstHalfKick(double& maxDisplacement2)
                 for (std::size_t i = r.begin(); i != r.end(); ++i) {
                     const bool fixed = (P.flags[i] & kFlagFixed) != 0;
                     kick<Implicit>(P, i, h, fixed);
+                    if (!fixed) P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
+                    // Used up: zeroed here for the step's sums, while the lines are in cache
+                    // (a separate pass was a serial write of 48 B per particle).
+                    P.force[i] = P.torque[i] = {};
                     if (fixed) continue;
                     P.position[i] += dt * P.velocity[i];
-                    P.omega[i] += (h * P.invInertia[i]) * P.torque[i];
                     const Vec3 x = P.position[i];
                     m.probe += 0.0 * (x.x + x.y + x.z);
                     m.max2 = std::max(m.max2, norm2(x - ref[i]));
