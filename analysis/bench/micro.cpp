@@ -17,61 +17,60 @@ using namespace pellet;
 
 namespace {
 
+/// One soft material and 1024 random Hertz contacts between its spheres.
+struct HertzContacts {
+    MaterialTable materials;
+    ContactModel model;
+    CoefficientTable table;
+    std::vector<ContactGeometry> geometry;
+
+    HertzContacts()
+    {
+        materials.add({"g", 5e6, 0.3, 2500});
+        materials.setInteraction(0, 0, {0.5, 0.5, 0.0});
+        table = CoefficientTable(materials, model);
+        std::mt19937 rng(1);
+        std::uniform_real_distribution<double> u(-1, 1);
+        geometry.resize(1024);
+        for (auto& c : geometry) {
+            c.overlap = 1e-6 * (1.5 + u(rng));
+            c.normal = {0, 0, 1};
+            c.vRel = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
+            c.rEff = 2.5e-4;
+            c.mEff = 6.5e-7;
+            c.rollInertia = 1e-13;
+        }
+    }
+};
+
 void BM_HertzContact(benchmark::State& state)
 {
-    MaterialTable m;
-    m.add({"g", 5e6, 0.3, 2500});
-    m.setInteraction(0, 0, {0.5, 0.5, 0.0});
-    const ContactModel model;
-    const CoefficientTable table(m, model);
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<double> u(-1, 1);
-    std::vector<ContactGeometry> g(1024);
-    for (auto& c : g) {
-        c.overlap = 1e-6 * (1.5 + u(rng));
-        c.normal = {0, 0, 1};
-        c.vRel = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
-        c.rEff = 2.5e-4;
-        c.mEff = 6.5e-7;
-        c.rollInertia = 1e-13;
-    }
-    std::vector<ContactHistory> h(g.size());
+    const HertzContacts c;
+    std::vector<ContactHistory> h(c.geometry.size());
     for (auto _ : state) {
-        for (std::size_t k = 0; k < g.size(); ++k) {
+        for (std::size_t k = 0; k < c.geometry.size(); ++k) {
             const ContactForce f = evaluateContact<NormalLaw::Hertz, NormalDamping::Viscoelastic, RollingLaw::None>(
-                model, table(0, 0), g[k], h[k], 1e-5);
+                c.model, c.table(0, 0), c.geometry[k], h[k], 1e-5);
             benchmark::DoNotOptimize(f);
         }
     }
-    state.SetItemsProcessed(state.iterations() * std::int64_t(g.size()));
+    state.SetItemsProcessed(state.iterations() * std::int64_t(c.geometry.size()));
 }
 BENCHMARK(BM_HertzContact);
 
 /// The same contacts through the batched law of the kernels (SIMD lanes).
 void BM_HertzContactBatch(benchmark::State& state)
 {
-    MaterialTable m;
-    m.add({"g", 5e6, 0.3, 2500});
-    m.setInteraction(0, 0, {0.5, 0.5, 0.0});
-    const ContactModel model;
-    const CoefficientTable table(m, model);
-    std::mt19937 rng(1);
-    std::uniform_real_distribution<double> u(-1, 1);
+    const HertzContacts c;
     using Batch = ContactBatch<RollingLaw::None>;
-    std::vector<Batch> batches(1024 / Batch::kWidth);
-    for (auto& b : batches)
-        for (int k = 0; k < Batch::kWidth; ++k) {
-            ContactGeometry c;
-            c.overlap = 1e-6 * (1.5 + u(rng));
-            c.normal = {0, 0, 1};
-            c.vRel = {0.01 * u(rng), 0.01 * u(rng), 0.01 * u(rng)};
-            c.rEff = 2.5e-4;
-            c.mEff = 6.5e-7;
-            b.setGeometry(b.add(table(0, 0), {}), c);
-        }
+    std::vector<Batch> batches(c.geometry.size() / Batch::kWidth);
+    for (std::size_t k = 0; k < c.geometry.size(); ++k) {
+        Batch& b = batches[k / Batch::kWidth];
+        b.setGeometry(b.add(c.table(0, 0), {}), c.geometry[k]);
+    }
     for (auto _ : state) {
         for (auto& b : batches) {
-            b.evaluate<NormalLaw::Hertz, NormalDamping::Viscoelastic>(model, 1e-5);
+            b.evaluate<NormalLaw::Hertz, NormalDamping::Viscoelastic>(c.model, 1e-5);
             benchmark::DoNotOptimize(b.fx);
         }
     }
