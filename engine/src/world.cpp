@@ -95,9 +95,9 @@ void World::initialize()
 {
     prepareContactTables();
     rebuildNeighbors(true);
-    mLapStart = Profile::now();                                        // computeForces laps from here
-    std::fill(particles.force.begin(), particles.force.end(), Vec3{}); // in a step, the first kick zeroes them
+    std::fill(particles.force.begin(), particles.force.end(), Vec3{});
     std::fill(particles.torque.begin(), particles.torque.end(), Vec3{});
+    mLapStart = Profile::now(); // computeForces laps from here
     computeForces();
 }
 

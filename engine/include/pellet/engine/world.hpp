@@ -109,6 +109,8 @@ private:
     void reorder();
     void buildPairList();
     void restoreHistory(const std::vector<SavedContact>& saved);
+    /// Sums the forces and torques of the current state onto zero ones: the first half kick
+    /// zeroes them as it uses them up, initialize() before the first evaluation.
     void computeForces();
     /// Both return false when the state stopped being finite.
     bool firstHalfKick(double& maxDisplacement2);
