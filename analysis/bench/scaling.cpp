@@ -4,6 +4,9 @@
 // ../shared/bench/box from its exact initial state, tiled side by side in x and y to 0.4, 0.8
 // and 1.0 million spheres (its walls dropped, no gravity: the contact work is the same), in
 // Morton order.
+// Small lattice beds (343 and 2197 spheres) show where a second thread starts to pay: their
+// runs are repeated from the initial state until 1e6 particle-steps are timed (more steps would
+// time a different bed: unconfined, the lattice decompresses).
 // Prints one line per run. Usage: pellet-scaling [STEPS]
 
 #include "lattice_bed.hpp"
@@ -104,21 +107,26 @@ void tiledBox(int steps)
 int main(int argc, char** argv)
 {
     const int steps = argc > 1 ? std::atoi(argv[1]) : 50;
-    for (int side : {10, 22, 37, 58, 100}) {
+    for (int side : {7, 10, 13, 22, 37, 58, 100}) {
+        const int repeats = std::max(1, 1000000 / (steps * side * side * side));
         for (std::size_t threads : {1, 2}) {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
             const long before = residentKiB();
-            World w;
-            bench::latticeBed(w, side, -0.002);
-            w.initialize();
-            const auto t0 = std::chrono::steady_clock::now();
-            for (int k = 0; k < steps; ++k) w.advance();
-            const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-            const double n = double(w.particles.size());
-            std::cout << "scaling N=" << w.particles.size() << " threads=" << threads << " steps=" << steps
-                      << " ns_per_particle_step=" << 1e9 * s / (n * steps)
-                      << " contacts_per_particle=" << 2.0 * double(w.touchingPairs()) / n
-                      << " peak_rss_growth_bytes_per_particle=" << 1024.0 * double(residentKiB() - before) / n
+            double s = 0.0;
+            std::size_t n = 0, touching = 0;
+            for (int r = 0; r < repeats; ++r) {
+                World w;
+                bench::latticeBed(w, side, -0.002);
+                w.initialize();
+                const auto t0 = std::chrono::steady_clock::now();
+                for (int k = 0; k < steps; ++k) w.advance();
+                s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+                n = w.particles.size(), touching = w.touchingPairs();
+            }
+            std::cout << "scaling N=" << n << " threads=" << threads << " steps=" << steps << " repeats=" << repeats
+                      << " ns_per_particle_step=" << 1e9 * s / (double(n) * steps * repeats)
+                      << " contacts_per_particle=" << 2.0 * double(touching) / double(n)
+                      << " peak_rss_growth_bytes_per_particle=" << 1024.0 * double(residentKiB() - before) / double(n)
                       << std::endl;
         }
     }

@@ -636,16 +636,19 @@ void World::computeForces()
     dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
         pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt, settings.periodic, mPassedThrough);
     });
-    forEachIndex(n, [&](std::size_t i) {
-        Vec3 f = particles.force[i], t = particles.torque[i];
-        for (std::uint32_t q = mPairs.revOffset[i]; q < mPairs.revOffset[i + 1]; ++q) {
-            const std::uint32_t p = mPairs.revPair[q];
-            f -= mPairs.force[p];
-            t += mPairs.torqueSecond[p];
-        }
-        particles.force[i] = f;
-        particles.torque[i] = t;
-    });
+    forEachIndex(
+        n,
+        [&](std::size_t i) {
+            Vec3 f = particles.force[i], t = particles.torque[i];
+            for (std::uint32_t q = mPairs.revOffset[i]; q < mPairs.revOffset[i + 1]; ++q) {
+                const std::uint32_t p = mPairs.revPair[q];
+                f -= mPairs.force[p];
+                t += mPairs.torqueSecond[p];
+            }
+            particles.force[i] = f;
+            particles.torque[i] = t;
+        },
+        kLightInlineMax);
     lap(Profile::Contacts);
 
     if (!walls.empty()) {
@@ -723,7 +726,8 @@ bool World::firstHalfKick(double& maxDisplacement2)
             },
             [](Drift a, const Drift& b) {
                 return Drift{std::max(a.max2, b.max2), a.probe + b.probe};
-            });
+            },
+            kLightInlineMax);
     });
     maxDisplacement2 = d.max2;
     return std::isfinite(d.probe);
@@ -748,7 +752,8 @@ bool World::secondHalfKick()
                 }
                 return sum;
             },
-            [](double a, double b) { return a + b; }); // 0 or not finite, in any order
+            [](double a, double b) { return a + b; }, // 0 or not finite, in any order
+            kLightInlineMax);
     });
     return std::isfinite(probe);
 }

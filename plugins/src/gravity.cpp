@@ -16,7 +16,8 @@ public:
     void addForces(World& w) override
     {
         auto& P = w.particles;
-        forEachIndex(P.size(), [&](std::size_t i) { P.force[i] += P.mass[i] * mG; });
+        forEachIndex(
+            P.size(), [&](std::size_t i) { P.force[i] += P.mass[i] * mG; }, kLightInlineMax);
     }
 
 private:
