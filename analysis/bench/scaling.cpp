@@ -7,7 +7,8 @@
 // Small lattice beds (343 and 2197 spheres) show where a second thread starts to pay: their
 // runs are repeated from the initial state until 1e6 particle-steps are timed (more steps would
 // time a different bed: unconfined, the lattice decompresses).
-// Prints one line per run. Usage: pellet-scaling [STEPS]
+// Prints one line per run. Usage: pellet-scaling [STEPS] [MAX_N] (beds above MAX_N skipped: the
+// CI smoke run is `pellet-scaling 30 1000`).
 
 #include "lattice_bed.hpp"
 
@@ -22,6 +23,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <iostream>
 
@@ -69,8 +71,10 @@ void tile(const World& base, World& w, int nx, int ny)
     for (const auto& [key, init] : all) w.particles.add(init);
 }
 
-void tiledBox(int steps)
+void tiledBox(int steps, std::size_t maxN)
 {
+    constexpr std::size_t kBed = 200000;
+    if (maxN < kBed) return;
     const std::string path = std::string(PELLET_SOURCE_DIR) + "/analysis/bench/scenes/box_200k.toml";
     Scene scene;
     try {
@@ -83,6 +87,7 @@ void tiledBox(int steps)
     const std::pair<int, int> tiles[] = {{1, 1}, {2, 1}, {2, 2}, {5, 1}};
     for (const auto& [nx, ny] : tiles)
         for (std::size_t threads : {1, 2}) {
+            if (std::size_t(nx * ny) * kBed > maxN) continue;
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
             World w;
             tile(*scene.world, w, nx, ny);
@@ -107,7 +112,9 @@ void tiledBox(int steps)
 int main(int argc, char** argv)
 {
     const int steps = argc > 1 ? std::atoi(argv[1]) : 50;
+    const std::size_t maxN = argc > 2 ? std::size_t(std::atoll(argv[2])) : SIZE_MAX;
     for (int side : {7, 10, 13, 22, 37, 58, 100}) {
+        if (std::size_t(side * side * side) > maxN) continue;
         const int repeats = std::max(1, 1000000 / (steps * side * side * side));
         for (std::size_t threads : {1, 2}) {
             tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
@@ -130,6 +137,6 @@ int main(int argc, char** argv)
                       << std::endl;
         }
     }
-    tiledBox(steps);
+    tiledBox(steps, maxN);
     return 0;
 }

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -158,6 +159,7 @@ double energyError(const Setting& s)
 
 struct BoxResult {
     double nsPerParticleStep = 0, maxOverlap = 0;
+    std::uint64_t builds = 0, reorders = 0; ///< list builds, and those that reordered first
 };
 
 BoxResult runBox(const Setting& s)
@@ -181,7 +183,26 @@ BoxResult runBox(const Setting& s)
     }
     r.nsPerParticleStep = 1e9 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
                           (double(steps) * double(w.particles.size()));
+    r.builds = w.profile.neighborBuilds;
+    const auto every = std::uint64_t(w.settings.reorderInterval); // builds 0, every, 2 every, ...
+    r.reorders = every == 0 ? 0 : (r.builds + every - 1) / every;
     return r;
+}
+
+/// Runs every setting kRounds times, all settings in turn each round (so that the machine's
+/// drifts reach them alike), and returns each setting's median.
+constexpr int kRounds = 3;
+template <class Time> std::vector<double> medianTimes(std::size_t settings, Time&& time)
+{
+    std::vector<std::vector<double>> t(settings);
+    for (int r = 0; r < kRounds; ++r)
+        for (std::size_t k = 0; k < settings; ++k) t[k].push_back(time(k, r));
+    std::vector<double> median;
+    for (auto& v : t) {
+        std::sort(v.begin(), v.end());
+        median.push_back(v[v.size() / 2]);
+    }
+    return median;
 }
 
 } // namespace
@@ -215,19 +236,25 @@ int main(int argc, char** argv)
         PipeResult pipe;
         double e, err;
     };
-    std::vector<Row> rows;
-    for (const Setting& s : all) {
-        const PipeResult p = runPipe(s);
-        const double e = impactRestitution(s);
-        const double err = energyError(s);
-        rows.push_back({p, e, err});
-        md << "| " << s.label << " | " << p.steps << " | " << p.wall << " | " << p.maxOverlap << " | " << p.meanOverlap
-           << " | " << (p.ok ? p.height * 1e3 : 0.0) << (p.ok ? "" : " (failed)") << " | " << p.packing << " | " << e
-           << " | " << err << " |\n";
-        std::cerr << s.label << ": " << p.wall << " s\n";
+    std::vector<Row> rows(all.size());
+    const std::vector<double> pipeWall = medianTimes(all.size(), [&](std::size_t k, int round) {
+        const PipeResult p = runPipe(all[k]);
+        if (round == 0) rows[k] = {p, impactRestitution(all[k]), energyError(all[k])};
+        std::cerr << all[k].label << ": " << p.wall << " s\n";
+        return p.wall;
+    });
+    for (std::size_t k = 0; k < all.size(); ++k) {
+        Row& r = rows[k];
+        const PipeResult& p = r.pipe;
+        r.pipe.wall = pipeWall[k];
+        md << "| " << all[k].label << " | " << p.steps << " | " << p.wall << " | " << p.maxOverlap << " | "
+           << p.meanOverlap << " | " << (p.ok ? p.height * 1e3 : 0.0) << (p.ok ? "" : " (failed)") << " | " << p.packing
+           << " | " << r.e << " | " << r.err << " |\n";
     }
     md << "\n(e: a 5.88 mm sphere on the plane at 0.5 m/s, restitution 0.1 set; energy error: |KE(0.2 s)/KE(0) - 1|\n"
-       << "of 216 frictionless elastic 2 mm spheres in a closed 20 mm box, with the same settings.)\n\n";
+       << "of 216 frictionless elastic 2 mm spheres in a closed 20 mm box, with the same settings. Wall times here\n"
+       << "and below: the median of " << kRounds << " rounds, each running every setting in turn, since this "
+       << "machine is shared\nand one run's time varies by up to 30 %.)\n\n";
     // The defaults against the most accurate setting of each knob, from the rows above.
     auto find = [&](const std::string& label) -> const Row& {
         for (std::size_t k = 0; k < all.size(); ++k)
@@ -249,18 +276,29 @@ int main(int argc, char** argv)
        << pct(def.pipe.packing, stiff.pipe.packing)
        << " %: the price of the soft spheres the reference study's set-up used.\n\n"
        << "## Box 50k (../shared/bench/box, 500 steps): the skin and the reordering\n\n"
-       << "| setting | ns / particle-step | max overlap / d |\n|---|---|---|\n";
-    std::vector<double> boxNs;
-    for (const Setting& s :
-         {Setting{"skin 0.05 d", 0.2, 5e6, 0.05, 20}, Setting{"skin 0.1 d (scene)", 0.2, 5e6, 0.1, 20},
-          Setting{"skin 0.2 d", 0.2, 5e6, 0.2, 20}, Setting{"skin 0.5 d", 0.2, 5e6, 0.5, 20},
-          Setting{"reorder never", 0.2, 5e6, 0.1, 0}, Setting{"reorder every 5", 0.2, 5e6, 0.1, 5},
-          Setting{"reorder every 100", 0.2, 5e6, 0.1, 100}}) {
-        const BoxResult b = runBox(s);
-        boxNs.push_back(b.nsPerParticleStep);
-        md << "| " << s.label << " | " << b.nsPerParticleStep << " | " << b.maxOverlap << " |\n";
-        std::cerr << s.label << ": " << b.nsPerParticleStep << " ns\n";
-    }
+       << "| setting | ns / particle-step | max overlap / d | list builds | reorderings |\n|---|---|---|---|---|\n";
+    const std::vector<Setting> box = {
+        Setting{"skin 0.05 d", 0.2, 5e6, 0.05, 20},      Setting{"skin 0.1 d (scene)", 0.2, 5e6, 0.1, 20},
+        Setting{"skin 0.2 d", 0.2, 5e6, 0.2, 20},        Setting{"skin 0.5 d", 0.2, 5e6, 0.5, 20},
+        Setting{"reorder never", 0.2, 5e6, 0.1, 0},      Setting{"reorder every 5", 0.2, 5e6, 0.1, 5},
+        Setting{"reorder every 100", 0.2, 5e6, 0.1, 100}};
+    std::vector<BoxResult> boxRuns(box.size());
+    const std::vector<double> boxNs = medianTimes(box.size(), [&](std::size_t k, int) {
+        const BoxResult b = runBox(box[k]);
+        boxRuns[k] = b;
+        std::cerr << box[k].label << ": " << b.nsPerParticleStep << " ns\n";
+        return b.nsPerParticleStep;
+    });
+    for (std::size_t k = 0; k < box.size(); ++k)
+        md << "| " << box[k].label << " | " << boxNs[k] << " | " << boxRuns[k].maxOverlap << " | " << boxRuns[k].builds
+           << " | " << boxRuns[k].reorders << " |\n";
+    // Rows with the scene's skin that reorder as often as it does run the same computation: their
+    // spread is the timing noise, the yardstick for every other difference in the table.
+    double sameLo = boxNs[1], sameHi = boxNs[1];
+    int same = 0;
+    for (std::size_t k = 4; k < box.size(); ++k)
+        if (boxRuns[k].reorders == boxRuns[1].reorders && boxRuns[k].builds == boxRuns[1].builds)
+            sameLo = std::min(sameLo, boxNs[k]), sameHi = std::max(sameHi, boxNs[k]), ++same;
     // Timing differences of a few per cent are within this machine's noise; the words follow the
     // measured sign, so that the text never claims what the rows do not show.
     auto change = [](double pc) {
@@ -276,7 +314,12 @@ int main(int argc, char** argv)
        << " on the box, whose file is already in lattice order); a skin of 0.5 d " << change(pct(boxNs[3], boxNs[1]))
        << " on the box over 0.1 d. pellet's defaults, a skin of 0.1 of the largest diameter and reordering every "
        << "20 list builds, are " << pct(boxNs[1], fastestSkin) << " % above the fastest skin and "
-       << pct(boxNs[1], fastestOrder) << " % above the fastest reordering on the box (the same run for both).\n";
+       << pct(boxNs[1], fastestOrder) << " % above the fastest reordering on the box (the same medians for both).";
+    if (same > 0)
+        md << " But " << same + 1 << " of the box's rows (the scene's, and the reorderings that act as often in "
+           << "500 steps) run the very same computation: their spread, " << pct(sameHi, sameLo)
+           << " %, is this machine's timing noise today, and no difference below it is a result.";
+    md << "\n";
     std::ofstream out(argv[1]);
     out << md.str();
     return out ? 0 : 1;
