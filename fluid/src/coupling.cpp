@@ -11,6 +11,7 @@
 #include "pellet/engine/world.hpp"
 #include "pellet/fluid/drag.hpp"
 #include "pellet/fluid/view.hpp"
+#include "state_columns.hpp"
 #include "void_fraction.hpp"
 
 #include <algorithm>
@@ -247,6 +248,7 @@ public:
         s["dissipation_rate"] = mFields.dissipationRate;
         for (const auto& [name, v] : vectorState(*this)) s[name] = flatten(*v);
         for (auto& [name, v] : mModel->saveState()) s["model." + name] = std::move(v);
+        for (auto& [name, v] : mVoids->warmStarts()) s["voids." + name] = std::move(v);
         return s;
     }
 
@@ -272,20 +274,6 @@ private:
                 {"mean_drag", &self.mMeanDrag},
                 {"exchanged_drag", &self.mExchangedDrag}};
     }
-    static std::vector<double> flatten(const std::vector<Vec3>& v)
-    {
-        std::vector<double> out;
-        out.reserve(3 * v.size());
-        for (const auto& x : v) out.insert(out.end(), {x.x, x.y, x.z});
-        return out;
-    }
-    static std::vector<Vec3> unflatten(const std::vector<double>& v)
-    {
-        std::vector<Vec3> out(v.size() / 3);
-        for (std::size_t k = 0; k < out.size(); ++k) out[k] = {v[3 * k], v[3 * k + 1], v[3 * k + 2]};
-        return out;
-    }
-
     /// Puts a saved state back (after setup built the grid); returns the report to publish.
     ModelReport restore(PluginState& s)
     {
@@ -322,6 +310,11 @@ private:
         }
         // The weights of the last map, for the next exchange.
         if (!mStepPositions.empty()) mVoids->map(mStepPositions, mStepRadii);
+        // That map's filter started cold: the solves after it start where the run's did.
+        std::vector<std::pair<std::string, std::vector<double>>> warm;
+        for (auto& [name, v] : s)
+            if (name.rfind("voids.", 0) == 0) warm.emplace_back(name.substr(6), std::move(v));
+        mVoids->restoreWarmStarts(warm);
         return mStepReport;
     }
 

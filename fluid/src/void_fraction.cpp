@@ -1,6 +1,7 @@
 #include "void_fraction.hpp"
 
 #include "geometry.hpp"
+#include "state_columns.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -122,6 +123,56 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 } // namespace
+
+namespace {
+
+std::vector<double> flat(const std::vector<double>& v) { return v; }
+std::vector<double> flat(const std::vector<Vec3>& v) { return flatten(v); }
+void unflat(const std::vector<double>& in, std::vector<double>& out) { out = in; }
+void unflat(const std::vector<double>& in, std::vector<Vec3>& out) { out = unflatten(in); }
+
+} // namespace
+
+std::vector<std::pair<std::string, std::vector<double>>> VoidFraction::warmStarts() const
+{
+    std::vector<std::pair<std::string, std::vector<double>>> out;
+    auto save = [&](const std::string& name, const auto& w) {
+        if (w.steps.empty()) return;
+        out.push_back({name + ".extent", {double(w.first), double(w.count), double(w.steps.size())}});
+        for (std::size_t k = 0; k < w.steps.size(); ++k)
+            out.push_back({name + ".step" + std::to_string(k), flat(w.steps[k])});
+    };
+    save("volume", mWarmVolume), save("coefficient", mWarmCoefficient);
+    save("momentum", mWarmMomentum), save("field", mWarmField);
+    return out;
+}
+
+void VoidFraction::restoreWarmStarts(const std::vector<std::pair<std::string, std::vector<double>>>& columns)
+{
+    auto find = [&](const std::string& name) -> const std::vector<double>* {
+        for (const auto& [n, v] : columns)
+            if (n == name) return &v;
+        return nullptr;
+    };
+    // Anything missing or of another size (another scene's checkpoint): the next solve starts cold.
+    auto load = [&](const std::string& name, auto& w) {
+        w = {};
+        const std::vector<double>* extent = find(name + ".extent");
+        if (!extent || extent->size() != 3) return;
+        std::remove_reference_t<decltype(w)> saved;
+        saved.first = std::size_t((*extent)[0]), saved.count = std::size_t((*extent)[1]);
+        saved.steps.resize(std::size_t((*extent)[2]));
+        for (std::size_t k = 0; k < saved.steps.size(); ++k) {
+            const auto* v = find(name + ".step" + std::to_string(k));
+            if (!v) return;
+            unflat(*v, saved.steps[k]);
+            if (saved.steps[k].size() != saved.count) return;
+        }
+        w = std::move(saved);
+    };
+    load("volume", mWarmVolume), load("coefficient", mWarmCoefficient);
+    load("momentum", mWarmMomentum), load("field", mWarmField);
+}
 
 void VoidFraction::map(std::span<const Vec3> position, std::span<const double> radius)
 {

@@ -59,6 +59,13 @@ public:
     double depositSeconds() const { return mDepositSeconds; }
     double filterSeconds() const { return mFilterSeconds; }
 
+    /// The iterative filter's warm starts (each solve's last solution, the next one's first
+    /// guess), as named columns, so that a restart continues bitwise on grids whose sections
+    /// are filtered by conjugate gradients; empty when the filter is direct.
+    std::vector<std::pair<std::string, std::vector<double>>> warmStarts() const;
+    /// Puts saved warm starts back (the names warmStarts() gave; a missing one starts cold).
+    void restoreWarmStarts(const std::vector<std::pair<std::string, std::vector<double>>>& columns);
+
     /// Spreads one vector per particle (a force) over cells with the same weights and filter
     /// as the volume; the cell sum equals the particle sum to round-off.
     void spread(std::span<const Vec3> perParticle, std::vector<Vec3>& perCell);

@@ -425,11 +425,20 @@ duration = 2.0
 // drag's impulse of the interval, the fields, and with `overlap` a solved step not yet installed.
 TEST(FluidCoupling, ARestartFromTheCheckpointContinuesBitwise)
 {
-    const std::vector<std::pair<std::string, std::string>> models = {
-        {"plug", ""}, {"axial", ""}, {"volume_averaged", ""}, {"volume_averaged", "turbulence = \"k_epsilon\"\n"}};
-    for (const auto& [model, keys] : models)
+    // Cells of d: the filter is direct (sections of 15 cells); of 1.3 mm: by conjugate gradients
+    // (sections of about 300 cells), whose warm starts the checkpoint carries.
+    struct Case {
+        std::string model, keys, cell = "5.88e-3";
+    };
+    const std::vector<Case> cases = {{"plug", ""},
+                                     {"axial", ""},
+                                     {"volume_averaged", ""},
+                                     {"volume_averaged", "turbulence = \"k_epsilon\"\n"},
+                                     {"plug", "", "1.3e-3"}};
+    for (const auto& [model, keys, cell] : cases)
         for (const bool overlap : {false, true}) {
-            const std::string name = model + (keys.empty() ? "" : " with " + keys) + (overlap ? ", overlapped" : "");
+            const std::string name =
+                model + (keys.empty() ? "" : " with " + keys) + ", cells of " + cell + (overlap ? ", overlapped" : "");
             test::TempDir dir("fluid-restart");
             const std::string text = kMaterials + R"(
 [scene]
@@ -440,7 +449,7 @@ region = "cylinder"
 radius = 0.0127
 bottom = 0.0
 top = 0.1
-cell_size = 5.88e-3
+cell_size = )" + cell + R"(
 model = ")" + model + "\"\n" + keys + R"(
 inlet_velocity = 0.1
 ramp_time = 0.02
