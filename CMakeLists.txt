@@ -34,7 +34,8 @@ add_compile_options(-fno-trapping-math)
 # Every multiply and add rounded as written: GCC's default (-ffp-contract=fast) fuses them into
 # FMAs wherever its inlining and scheduling happen to put them side by side, so a refactor that
 # changes no arithmetic still moved the chaotic granular results at round-off (and the
-# generated docs with them). No measurable cost (box 50k, plug bed; analysis/bench/results/2026-12-17-fp-contract-off.md).
+# generated docs with them). No measurable cost (box 50k, plug bed;
+# analysis/bench/results/2026-12-17-fp-contract-off.md).
 add_compile_options(-ffp-contract=off)
 
 add_library(pellet_warnings INTERFACE)
