@@ -20,6 +20,10 @@ if(PELLET_BUILD_TESTS)
   add_test(NAME BenchSmoke.Micro COMMAND pellet-micro --benchmark_min_time=0.01)
   add_test(NAME BenchSmoke.PelletBench COMMAND pellet bench ${PROJECT_SOURCE_DIR}/scenarios/cases/bench/pipe_E5e6.toml --steps 200)
   set_tests_properties(BenchSmoke.PelletBench PROPERTIES PASS_REGULAR_EXPRESSION "bench scene=pipe_E5e6 N=300 .* hash=")
+  # With --output the scene's outputs are written and timed as their own phase.
+  add_test(NAME BenchSmoke.PelletBenchOutput COMMAND pellet bench ${PROJECT_SOURCE_DIR}/scenarios/cases/pipe_settle.toml
+           --steps 2000 --output ${CMAKE_CURRENT_BINARY_DIR}/bench-output.h5)
+  set_tests_properties(BenchSmoke.PelletBenchOutput PROPERTIES PASS_REGULAR_EXPRESSION "ns_plugins=[^ ]* ns_output=[0-9.]*[1-9]")
   add_test(NAME BenchSmoke.Scaling COMMAND pellet-scaling 30 1000)
   set_tests_properties(BenchSmoke.Scaling PROPERTIES PASS_REGULAR_EXPRESSION "scaling N=1000 threads=2 .*ns_per_particle_step=")
 endif()

@@ -54,7 +54,7 @@ double Profile::secondsPerTick()
 
 const char* Profile::phaseName(int p)
 {
-    static const char* names[] = {"neighbors", "contacts", "walls", "integrate", "plugins"};
+    static const char* names[] = {"neighbors", "contacts", "walls", "integrate", "plugins", "output"};
     return names[p];
 }
 
@@ -793,12 +793,14 @@ bool World::advance()
     ++step;
     if (!finite || mPassedThrough) return stepFailed(finite);
     try {
-        for (auto& p : plugins) p->afterStep(*this);
+        for (auto& p : plugins) {
+            p->afterStep(*this);
+            lap(p->writesOutput() ? Profile::Output : Profile::Plugins);
+        }
     } catch (const StepFailure& e) {
         mFailure = "step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + e.what();
         return false;
     }
-    lap(Profile::Plugins);
     return true;
 }
 

@@ -80,6 +80,7 @@ public:
         snapshot(w);
     }
 
+    bool writesOutput() const override { return true; }
     void afterStep(World& w) override
     {
         if (w.step >= mNextSeries) {

@@ -393,10 +393,11 @@ void printFluidBench(const pellet::fluid::FluidTimings& t)
 }
 
 /// One line per run: what the benchmark programs and the side-by-side script parse.
-int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat)
+int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat, const std::string& output)
 {
     for (int k = 0; k < repeat; ++k) {
-        const BenchResult r = benchScene(path, steps);
+        const BenchResult r =
+            benchScene(path, steps, output.empty() ? std::nullopt : std::optional<std::filesystem::path>(output));
         rusage u{};
         getrusage(RUSAGE_SELF, &u);
         const double ps = double(r.particles) * double(r.steps);
@@ -522,11 +523,14 @@ int main(int argc, char** argv)
     checkCmd->add_option("scene", scene, "scene file (TOML)")->required();
     std::uint64_t steps = 0;
     int repeat = 1;
+    std::string benchOutput;
     auto* benchCmd = app.add_subcommand("bench", "time a scene's step loop (outputs off) and print one line per run");
     benchCmd->add_option("scene", scene, "scene file (TOML)")->required();
     benchCmd->add_option("--threads", threads, "worker threads (default: all cores)");
     benchCmd->add_option("--steps", steps, "steps to time (default: the scene's stages)");
     benchCmd->add_option("--repeat", repeat, "runs, each from the initial state")->check(CLI::Range(1, 1000));
+    benchCmd->add_option("--output", benchOutput,
+                         "write the scene's outputs and checkpoints to this file while timing (ns_output)");
     std::string heightDefinition = "top_fraction:0.05";
     double window = 2.0, gravity = 9.81, fluidDensity = 0.0;
     auto* analyzeCmd = app.add_subcommand("analyze", "bed height and wall loads of an output (docs/analysis.md)");
@@ -561,7 +565,7 @@ int main(int argc, char** argv)
         if (threads == 0) threads = std::size_t(tbb::info::default_concurrency());
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         if (*checkCmd) return check(scene);
-        if (*benchCmd) return bench(scene, threads, steps, repeat);
+        if (*benchCmd) return bench(scene, threads, steps, repeat, benchOutput);
         if (*analyzeCmd) return analyze(scene, window, heightDefinition, gravity, fluidDensity, shellTolerance, plots);
         return run(scene, out, restart, quiet, log, threads);
     } catch (const SceneError& e) {

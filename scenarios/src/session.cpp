@@ -61,24 +61,31 @@ Session runScene(const std::filesystem::path& scenePath, const RunOptions& optio
 
 namespace pellet {
 
-BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps)
+BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps,
+                       const std::optional<std::filesystem::path>& outputPath)
 {
-    Scene sc = loadPrepared(scenePath, {}, false);
+    RunOptions options;
+    options.outputPath = outputPath;
+    Scene sc = loadPrepared(scenePath, options, false);
     World& w = *sc.world;
     std::vector<std::unique_ptr<Plugin>> kept;
-    for (std::size_t k = 0; k < w.plugins.size(); ++k)
-        if (sc.pluginKinds[k] == PluginKind::Insertion || sc.pluginKinds[k] == PluginKind::BodyForce ||
-            sc.pluginKinds[k] == PluginKind::Fluid)
-            kept.push_back(std::move(w.plugins[k]));
+    for (std::size_t k = 0; k < w.plugins.size(); ++k) {
+        const PluginKind kind = sc.pluginKinds[k];
+        const bool writes = kind == PluginKind::Output || kind == PluginKind::Checkpoint;
+        if (writes && !outputPath) continue;
+        // Insertions have set up theirs; the fluid builds its grid in setup(), outputs open files.
+        if (kind == PluginKind::Fluid || writes) w.plugins[k]->setup(w, false);
+        kept.push_back(std::move(w.plugins[k]));
+    }
     w.plugins = std::move(kept);
-    for (auto& p : w.plugins) // the fluid builds its grid in setup(); insertions have run theirs
-        if (dynamic_cast<const fluid::FluidView*>(p.get())) p->setup(w, false);
     if (steps == 0) {
         double total = 0.0;
         for (const auto& st : sc.stages) total += st.duration;
         steps = std::uint64_t(std::ceil(total / w.settings.dt - 1e-6));
     }
     w.initialize();
+    for (auto& p : w.plugins)
+        if (p->writesOutput()) p->start(w); // the initial snapshot
     BenchResult r;
     r.particles = w.particles.size();
     const std::size_t touchingBefore = w.touchingPairs();
@@ -87,6 +94,8 @@ BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t ste
     for (std::uint64_t k = 0; k < steps; ++k)
         if (!w.advance()) throw std::runtime_error(*w.failure());
     r.loopSeconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    for (auto& p : w.plugins)
+        if (p->writesOutput()) p->finish(w, RunStatus::Completed);
     r.steps = steps;
     r.profile = w.profile;
     r.neighborBuilds = w.profile.neighborBuilds;

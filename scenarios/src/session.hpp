@@ -45,9 +45,11 @@ struct BenchResult {
     std::optional<fluid::FluidTimings> fluid; ///< when the scene has a [fluid] table
 };
 
-/// Loads a scene, drops its output and checkpoint plugins, and times `steps` steps (0: the
-/// scene's stages' total duration).
-BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps);
+/// Loads a scene and times `steps` steps (0: the scene's stages' total duration); without an
+/// output path its output and checkpoint plugins are dropped, with one they write there (and
+/// their time is the profile's output phase).
+BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps,
+                       const std::optional<std::filesystem::path>& outputPath = std::nullopt);
 
 /// Runs a scene. Bad input throws SceneError or SetupError before the first step; a run that
 /// fails (non-finite state) returns with outcome.status == RunStatus::Failed.

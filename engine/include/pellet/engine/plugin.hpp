@@ -62,6 +62,9 @@ public:
     virtual void addForces(World& /*world*/) {}
     /// After each completed step.
     virtual void afterStep(World& /*world*/) {}
+    /// True for a plugin that writes files (output, checkpoints): its afterStep is timed as the
+    /// step's output phase (Profile::Output), the others' as the plugins phase.
+    virtual bool writesOutput() const { return false; }
     /// Once, at the end of the run (also after a failure, with the status).
     virtual void finish(World& /*world*/, RunStatus /*status*/) {}
     /// What the plugin must carry across a checkpoint so that a restarted run continues bitwise
