@@ -70,11 +70,10 @@ BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t ste
     World& w = *sc.world;
     std::vector<std::unique_ptr<Plugin>> kept;
     for (std::size_t k = 0; k < w.plugins.size(); ++k) {
-        const PluginKind kind = sc.pluginKinds[k];
-        const bool writes = kind == PluginKind::Output || kind == PluginKind::Checkpoint;
+        const bool writes = w.plugins[k]->writesOutput();
         if (writes && !outputPath) continue;
         // Insertions have set up theirs; the fluid builds its grid in setup(), outputs open files.
-        if (kind == PluginKind::Fluid || writes) w.plugins[k]->setup(w, false);
+        if (sc.pluginKinds[k] == PluginKind::Fluid || writes) w.plugins[k]->setup(w, false);
         kept.push_back(std::move(w.plugins[k]));
     }
     w.plugins = std::move(kept);

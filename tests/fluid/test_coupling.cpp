@@ -4,6 +4,7 @@
 #include "fluid_cases.hpp"
 #include "fluid_scenes.hpp"
 #include "pellet/fluid/drag.hpp"
+#include "pellet/fluid/view.hpp"
 #include "pellet/plugins/h5.hpp"
 #include "scene.hpp"
 #include "session.hpp"
@@ -476,6 +477,12 @@ duration = 0.05
             Session resumed = runScene(scene, opt);
             ASSERT_EQ(resumed.outcome.status, RunStatus::Completed) << name << ": " << resumed.outcome.message;
             const World &a = *straight.scene.world, &b = *resumed.scene.world;
+            // The filter's path each case is meant to take (fluid::VoidSettings::directSectionLimit).
+            const fluid::FluidView* fluid = nullptr;
+            for (const auto& p : a.plugins)
+                if (const auto* f = dynamic_cast<const fluid::FluidView*>(p.get())) fluid = f;
+            ASSERT_NE(fluid, nullptr) << name;
+            EXPECT_EQ(fluid->grid().cellsPerLayer() > 256, cell == "1.3e-3") << name;
             EXPECT_EQ(b.step, a.step) << name;
             EXPECT_GT(a.particles.implicitForce.coefficient[0], 0.0) << name; // the fluid did act
             EXPECT_EQ(b.stateHash(), a.stateHash()) << name;

@@ -79,7 +79,7 @@ template <RollingLaw R> struct ContactBatch {
             c.eStar = eStar[k], c.gStar = gStar[k], c.dampingFactor = damping[k];
             c.tangentialDampingFactor = tangentialDamping[k], c.friction = friction[k];
             c.rollingFriction = rollingFriction[k];
-            ContactHistory h{{xiX[k], xiY[k], xiZ[k]}, {rollX[k], rollY[k], rollZ[k]}, stiffness[k]};
+            ContactHistory h = history(k);
             const ContactForce f = evaluateContact<N, D, R>(model, c, g, h, dt);
             fx[k] = f.force.x, fy[k] = f.force.y, fz[k] = f.force.z, fn[k] = f.normalForce;
             xiX[k] = h.tangential.x, xiY[k] = h.tangential.y, xiZ[k] = h.tangential.z, stiffness[k] = h.stiffness;

@@ -33,7 +33,8 @@ struct EngineSettings {
 /// CPU's time-stamp counter: about 10 ns a read here against 25 ns for steady_clock, which at
 /// eight reads a step was 7 % of a 100-particle step).
 struct Profile {
-    enum Phase { Neighbors, Contacts, Walls, Integrate, Plugins, Output, Count }; ///< Output: plugins that write files
+    /// Plugins: body forces, the fluid's forces and solve; Output: plugins that write files.
+    enum Phase { Neighbors, Contacts, Walls, Integrate, Plugins, Output, Count };
     std::array<std::uint64_t, Count> ticks{};
     double seconds(int phase) const { return double(ticks[std::size_t(phase)]) * secondsPerTick(); }
     static std::uint64_t now();
