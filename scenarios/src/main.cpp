@@ -453,8 +453,9 @@ int run(const std::string& path, const std::string& out, const std::string& rest
 
     std::signal(SIGINT, onSignal);
     std::signal(SIGTERM, onSignal);
+    const std::uint64_t firstStep = w.step; // a restart continues the step count
     const RunOutcome o = runStages(w, sc.stages, opt.restartFrom.has_value(), opt.progress, 2.0);
-    const double steps = double(w.step);
+    const double steps = double(w.step - firstStep); // taken by this run, for its rates
     if (!quiet || o.status != RunStatus::Completed) {
         std::ostream& os = o.status == RunStatus::Completed ? std::cout : std::cerr;
         os << std::setprecision(6) << (o.status == RunStatus::Failed ? "error: run failed: " : "") << o.message << "\n";
@@ -464,9 +465,10 @@ int run(const std::string& path, const std::string& out, const std::string& rest
     }
     if (!quiet) {
         std::cout << std::setprecision(6) << "summary\n"
-                  << "  steps              " << w.step << " in " << o.wallSeconds << " s wall ("
-                  << steps / o.wallSeconds << " steps/s, " << steps * double(w.particles.size()) / o.wallSeconds
-                  << " particle-steps/s)\n"
+                  << "  steps              " << w.step
+                  << (firstStep == 0 ? std::string() : " (" + std::to_string(w.step - firstStep) + " in this run)")
+                  << " in " << o.wallSeconds << " s wall (" << steps / o.wallSeconds << " steps/s, "
+                  << steps * double(w.particles.size()) / o.wallSeconds << " particle-steps/s)\n"
                   << "  kinetic energy     " << w.kineticEnergy() << " J\n"
                   << "  contacts           " << w.touchingPairs() << " particle-particle\n";
         for (std::size_t k = 0; k < w.walls.size(); ++k) {
