@@ -78,6 +78,10 @@ void WallContactColumn::permute(std::span<const std::uint32_t> newToOld)
 
 struct World::Kernels {
     CoefficientTable coeff;
+    /// The material of every particle when they all have the same (set at each list build;
+    /// particles and their materials change only before one): the kernels' coefficients are
+    /// then one pair's, filled into the lanes once instead of for every contact.
+    std::optional<std::uint16_t> commonMaterial;
 };
 
 World::World() : mKernels(std::make_unique<Kernels>()) {}
@@ -304,6 +308,9 @@ void World::buildPairList()
     const double rmax = *std::max_element(r.begin(), r.end());
     const Periodic& periodic = settings.periodic;
     const CellGrid grid(x, 2.0 * rmax + skin, periodic);
+    const auto& m = particles.material;
+    const bool common = std::all_of(m.begin(), m.end(), [&](std::uint16_t k) { return k == m[0]; });
+    mKernels->commonMaterial = common ? std::optional<std::uint16_t>(m[0]) : std::nullopt;
 
     auto visit = [&](std::size_t i, auto&& emit) {
         grid.forNeighborCells(grid.cellOf[i], [&](std::uint32_t j) {
@@ -376,18 +383,24 @@ void World::restoreHistory(const std::vector<SavedContact>& saved)
 namespace {
 
 /// Partners are gathered from all over the store: their columns are fetched a few pairs ahead,
-/// so that the misses overlap instead of stalling one pair each.
+/// so that the misses overlap instead of stalling one pair each. Below kPrefetchMinParticles
+/// the columns stay in the caches (88 B a particle, L2 of 1 MB) and prefetches are only
+/// instructions.
 constexpr std::size_t kPrefetchAhead = 8;
+constexpr std::size_t kPrefetchMinParticles = 8192;
 
 /// The raw inputs of a batch of particle pairs, from which their contact geometry is computed
-/// in SIMD lanes (the square root and the divisions of each pair were half of its scalar cost).
-template <RollingLaw R> struct PairGeometry {
+/// in SIMD lanes (the square root and the divisions of each pair were half of its scalar cost),
+/// and the outputs the law's lanes leave for the scatter onto particles and pairs.
+template <RollingLaw R> struct PairLanes {
     static constexpr int kWidth = ContactBatch<R>::kWidth;
     std::uint32_t pair[kWidth]{}, first[kWidth]{};
     double dx[kWidth]{}, dy[kWidth]{}, dz[kWidth]{}, ri[kWidth]{}, rj[kWidth]{}, mi[kWidth]{}, mj[kWidth]{};
     double dvx[kWidth]{}, dvy[kWidth]{}, dvz[kWidth]{};
     double wix[kWidth]{}, wiy[kWidth]{}, wiz[kWidth]{}, wjx[kWidth]{}, wjy[kWidth]{}, wjz[kWidth]{};
-    double armFirst[kWidth]{}, armSecond[kWidth]{}; ///< branch lengths a_i, a_j (outputs)
+    // Outputs: the overlap and the torques on the first and on the second member.
+    double overlap[kWidth]{};
+    double tix[kWidth]{}, tiy[kWidth]{}, tiz[kWidth]{}, tjx[kWidth]{}, tjy[kWidth]{}, tjz[kWidth]{};
 
     void set(int k, std::uint32_t p, std::uint32_t i, const Vec3& d, const ParticleStore& P, std::uint32_t j)
     {
@@ -398,33 +411,46 @@ template <RollingLaw R> struct PairGeometry {
         dvx[k] = dv.x, dvy[k] = dv.y, dvz[k] = dv.z;
         wix[k] = wi.x, wiy[k] = wi.y, wiz[k] = wi.z, wjx[k] = wj.x, wjy[k] = wj.y, wjz[k] = wj.z;
     }
-    bool passesThrough(int k, const ContactBatch<R>& b) const { return b.overlap[k] > std::min(ri[k], rj[k]); }
+    bool passesThrough(int k) const { return overlap[k] > std::min(ri[k], rj[k]); }
+    Vec3 torqueFirst(int k) const { return {tix[k], tiy[k], tiz[k]}; }
+    Vec3 torqueSecond(int k) const { return {tjx[k], tjy[k], tjz[k]}; }
 
-    void computeInto(ContactBatch<R>& b)
+    /// Branch lengths to the centre of the contact area: they add up to the distance, which
+    /// keeps the angular momentum exact.
+    double armFirst(int k, double delta) const { return ri[k] - 0.5 * delta; }
+    double armSecond(int k, double delta) const { return rj[k] - 0.5 * delta; }
+
+    ContactGeometry geometry(int k) const
     {
-#pragma GCC ivdep // b is not this
-        for (int k = 0; k < kWidth; ++k) {
-            const Vec3 d{dx[k], dy[k], dz[k]}, wi{wix[k], wiy[k], wiz[k]}, wj{wjx[k], wjy[k], wjz[k]};
-            const double rsum = ri[k] + rj[k];
-            const double dist = std::sqrt(norm2(d));
-            const Vec3 n = d * (1.0 / dist);
-            const double delta = rsum - dist;
-            // Branch lengths to the centre of the contact area: they add up to the distance,
-            // which keeps the angular momentum exact.
-            armFirst[k] = ri[k] - 0.5 * delta, armSecond[k] = rj[k] - 0.5 * delta;
-            ContactGeometry g;
-            g.overlap = delta;
-            g.normal = n;
-            g.vRel = Vec3{dvx[k], dvy[k], dvz[k]} - cross(armFirst[k] * wi + armSecond[k] * wj, n);
-            g.omegaRel = wi - wj;
-            g.rEff = ri[k] * rj[k] / rsum;
-            g.mEff = mi[k] * mj[k] / (mi[k] + mj[k]);
-            if constexpr (R != RollingLaw::None) {
-                const double ii = 1.4 * mi[k] * ri[k] * ri[k], ij = 1.4 * mj[k] * rj[k] * rj[k];
-                g.rollInertia = ii * ij / (ii + ij);
-            }
-            b.setGeometry(k, g);
+        const Vec3 d{dx[k], dy[k], dz[k]}, wi{wix[k], wiy[k], wiz[k]}, wj{wjx[k], wjy[k], wjz[k]};
+        const double rsum = ri[k] + rj[k];
+        const double dist = std::sqrt(norm2(d));
+        const Vec3 n = d * (1.0 / dist);
+        const double delta = rsum - dist;
+        const Vec3 vRel = Vec3{dvx[k], dvy[k], dvz[k]} - cross(armFirst(k, delta) * wi + armSecond(k, delta) * wj, n);
+        const Vec3 omegaRel = wi - wj;
+        // Field by field: a copy of a whole Vec3 member stays a block copy that stops the
+        // vectoriser.
+        ContactGeometry g;
+        g.overlap = delta;
+        g.normal.x = n.x, g.normal.y = n.y, g.normal.z = n.z;
+        g.vRel.x = vRel.x, g.vRel.y = vRel.y, g.vRel.z = vRel.z;
+        g.omegaRel.x = omegaRel.x, g.omegaRel.y = omegaRel.y, g.omegaRel.z = omegaRel.z;
+        g.rEff = ri[k] * rj[k] / rsum;
+        g.mEff = mi[k] * mj[k] / (mi[k] + mj[k]);
+        if constexpr (R != RollingLaw::None) {
+            const double ii = 1.4 * mi[k] * ri[k] * ri[k], ij = 1.4 * mj[k] * rj[k] * rj[k];
+            g.rollInertia = ii * ij / (ii + ij);
         }
+        return g;
+    }
+    void store(int k, const ContactGeometry& g, const ContactForce& f)
+    {
+        const Vec3 nxf = cross(g.normal, f.force);
+        const Vec3 ti = -armFirst(k, g.overlap) * nxf + f.rollingTorque;
+        const Vec3 tj = -armSecond(k, g.overlap) * nxf - f.rollingTorque;
+        overlap[k] = g.overlap;
+        tix[k] = ti.x, tiy[k] = ti.y, tiz[k] = ti.z, tjx[k] = tj.x, tjy[k] = tj.y, tjz[k] = tj.z;
     }
 };
 
@@ -434,64 +460,72 @@ template <RollingLaw R> struct PairGeometry {
 /// Touching pairs are picked out one by one; their geometry and the law are evaluated a batch
 /// at a time (contact_batch.hpp).
 template <NormalLaw N, NormalDamping D, RollingLaw R>
-void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, const ContactModel& model, double dt,
-                const Periodic& periodic, std::atomic<bool>& passedThrough)
+void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, const PairCoefficients* common,
+                const ContactModel& model, double dt, const Periodic& periodic, std::atomic<bool>& passedThrough)
 {
-    const bool wraps = periodic.any();
-    auto separation = [&](std::size_t i, std::uint32_t j) {
-        return wraps ? periodic.image(P.position[i] - P.position[j]) : P.position[i] - P.position[j];
-    };
+    const bool wraps = periodic.any(), prefetch = P.size() >= kPrefetchMinParticles;
     const std::size_t pairCount = L.pairCount();
-    forEachRange(P.size(), [&](const IndexRange& range) {
+    forEachRange(P.size(), [&, wraps, prefetch, pairCount, common](const IndexRange& range) {
         // Scratch kept per thread: 4 kB of lanes, not cleared at every call of a small scene.
         thread_local ContactBatch<R> batch;
-        thread_local PairGeometry<R> geometry;
+        thread_local PairLanes<R> lanes;
         batch.count = 0;
+        if (common) batch.setCoefficients(*common); // one pair of materials: lanes filled once
         auto flush = [&] {
-            geometry.computeInto(batch);
-            batch.template evaluate<N, D>(model, dt);
+            PairLanes<R>& in = lanes; // the thread's lanes, looked up once
+            batch.template evaluate<N, D>(model, dt, in);
             for (int k = 0; k < batch.count; ++k) {
-                const std::uint32_t p = geometry.pair[k], i = geometry.first[k];
+                const std::uint32_t p = in.pair[k], i = in.first[k];
                 // An overlap above half the smaller diameter is no contact any law resolves: the
                 // step blew up (a sphere is passing through another or through a wall).
-                if (geometry.passesThrough(k, batch)) passedThrough.store(true, std::memory_order_relaxed);
-                const Vec3 f = batch.force(k), m = batch.rollingTorque(k);
-                const Vec3 nxf = cross(batch.normal(k), f);
+                if (in.passesThrough(k)) passedThrough.store(true, std::memory_order_relaxed);
+                const Vec3 f = batch.force(k);
                 P.force[i] += f;
-                P.torque[i] += -geometry.armFirst[k] * nxf + m;
+                P.torque[i] += in.torqueFirst(k);
                 L.force[p] = f;
-                L.torqueSecond[p] = -geometry.armSecond[k] * nxf - m;
-                L.overlap[p] = batch.overlap[k];
+                L.torqueSecond[p] = in.torqueSecond(k);
+                L.overlap[p] = in.overlap[k];
                 L.normalForce[p] = batch.fn[k];
                 L.history[p] = batch.history(k);
             }
             batch.count = 0;
         };
+        // The columns as local pointers: through the vectors, each store of the loop made GCC
+        // reload them (and the flags above) at every pair.
+        const Vec3* const x = P.position.data();
+        const double* const radius = P.radius.data();
+        const std::uint16_t* const material = P.material.data();
+        const std::uint32_t* const offset = L.offset.data();
+        const std::uint32_t* const partner = L.partner.data();
+        double* const overlap = L.overlap.data();
         for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            const double ri = P.radius[i];
-            for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
-                if (p + kPrefetchAhead < pairCount) {
-                    const std::uint32_t ahead = L.partner[p + kPrefetchAhead];
-                    __builtin_prefetch(&P.position[ahead]);
+            const double ri = radius[i];
+            const Vec3 xi = x[i];
+            const std::uint32_t end = offset[i + 1];
+            for (std::uint32_t p = offset[i]; p < end; ++p) {
+                if (prefetch && p + kPrefetchAhead < pairCount) {
+                    const std::uint32_t ahead = partner[p + kPrefetchAhead];
+                    __builtin_prefetch(&x[ahead]);
                     __builtin_prefetch(&P.velocity[ahead]);
                     __builtin_prefetch(&P.omega[ahead]);
-                    __builtin_prefetch(&P.radius[ahead]);
+                    __builtin_prefetch(&radius[ahead]);
                     __builtin_prefetch(&P.mass[ahead]);
                 }
-                const std::uint32_t j = L.partner[p];
-                const double rsum = ri + P.radius[j];
-                const Vec3 d = separation(i, j);
+                const std::uint32_t j = partner[p];
+                const double rsum = ri + radius[j];
+                const Vec3 d = wraps ? periodic.image(xi - x[j]) : xi - x[j];
                 if (norm2(d) >= rsum * rsum) {
                     // Open contacts hold zeros; write only when one opens, to spare memory traffic.
-                    if (L.overlap[p] != 0.0) {
+                    if (overlap[p] != 0.0) {
                         L.history[p] = {};
                         L.force[p] = L.torqueSecond[p] = {};
-                        L.overlap[p] = L.normalForce[p] = 0.0;
+                        overlap[p] = L.normalForce[p] = 0.0;
                     }
                     continue;
                 }
-                const int k = batch.add(coeff(P.material[i], P.material[j]), L.history[p]);
-                geometry.set(k, p, std::uint32_t(i), d, P, j);
+                const int k =
+                    common ? batch.add(L.history[p]) : batch.add(coeff(material[i], material[j]), L.history[p]);
+                lanes.set(k, p, std::uint32_t(i), d, P, j);
                 if (batch.full()) flush();
             }
         }
@@ -633,8 +667,11 @@ void World::computeForces()
     lap(Profile::Plugins);
 
     const double dt = settings.dt;
+    const auto& common = mKernels->commonMaterial;
+    const CoefficientTable& coeff = mKernels->coeff;
     dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
-        pairKernel<N, D, R>(particles, mPairs, mKernels->coeff, contactModel, dt, settings.periodic, mPassedThrough);
+        pairKernel<N, D, R>(particles, mPairs, coeff, common ? &coeff(*common, *common) : nullptr, contactModel, dt,
+                            settings.periodic, mPassedThrough);
     });
     forEachIndex(
         n,

@@ -33,18 +33,30 @@ template <RollingLaw R> struct ContactBatch {
     bool full() const { return count == kWidth; }
 
     /// Stores a contact's coefficients and history in the next lane and returns the lane; its
-    /// geometry is the caller's to store (setGeometry, or columns filled a batch at a time).
+    /// geometry is the caller's to store (setGeometry, or lanes that compute it).
     int add(const PairCoefficients& c, const ContactHistory& h)
     {
+        setCoefficients(count, c);
+        return add(h);
+    }
+    /// Stores a contact's history only, for lanes whose coefficients are already in place
+    /// (setCoefficients(c): every contact of the kernel has the same pair of materials).
+    int add(const ContactHistory& h)
+    {
         const int k = count++;
+        xiX[k] = h.tangential.x, xiY[k] = h.tangential.y, xiZ[k] = h.tangential.z, stiffness[k] = h.stiffness;
+        if constexpr (R != RollingLaw::None) rollX[k] = h.rolling.x, rollY[k] = h.rolling.y, rollZ[k] = h.rolling.z;
+        return k;
+    }
+    void setCoefficients(const PairCoefficients& c)
+    {
+        for (int k = 0; k < kWidth; ++k) setCoefficients(k, c);
+    }
+    void setCoefficients(int k, const PairCoefficients& c)
+    {
         eStar[k] = c.eStar, gStar[k] = c.gStar, damping[k] = c.dampingFactor;
         tangentialDamping[k] = c.tangentialDampingFactor, friction[k] = c.friction;
-        xiX[k] = h.tangential.x, xiY[k] = h.tangential.y, xiZ[k] = h.tangential.z, stiffness[k] = h.stiffness;
-        if constexpr (R != RollingLaw::None) {
-            rollingFriction[k] = c.rollingFriction;
-            rollX[k] = h.rolling.x, rollY[k] = h.rolling.y, rollZ[k] = h.rolling.z;
-        }
-        return k;
+        if constexpr (R != RollingLaw::None) rollingFriction[k] = c.rollingFriction;
     }
     void setGeometry(int k, const ContactGeometry& g)
     {
@@ -65,16 +77,30 @@ template <RollingLaw R> struct ContactBatch {
         return {{xiX[k], xiY[k], xiZ[k]}, {rollX[k], rollY[k], rollZ[k]}, stiffness[k]};
     }
 
-    /// Evaluates the law in every lane.
-    template <NormalLaw N, NormalDamping D> void evaluate(const ContactModel& model, double dt)
+    /// The geometry a lane holds (stored by setGeometry).
+    ContactGeometry storedGeometry(int k) const
     {
+        ContactGeometry g;
+        g.overlap = overlap[k];
+        g.normal = {nx[k], ny[k], nz[k]};
+        g.vRel = {vx[k], vy[k], vz[k]};
+        g.omegaRel = {wx[k], wy[k], wz[k]};
+        g.rEff = rEff[k], g.mEff = mEff[k], g.rollInertia = rollInertia[k];
+        return g;
+    }
+
+    /// Evaluates the law in every lane, on the geometry in.geometry(k), and hands each lane's
+    /// geometry and force to in.store(k, g, f) in the same loop: lanes that derive the geometry
+    /// from raw inputs, or the members' torques from the force, keep them in vector registers
+    /// instead of storing them and reading them back. Forces, F_n and histories are stored in
+    /// the batch's lanes. Never inlined: inlined into a kernel that holds its lanes
+    /// thread_local, the loop no longer vectorised.
+    template <NormalLaw N, NormalDamping D, class Lanes>
+    [[gnu::noinline]] void evaluate(const ContactModel& model, double dt, Lanes& in)
+    {
+#pragma GCC ivdep // in's lanes are not these
         for (int k = 0; k < kWidth; ++k) {
-            ContactGeometry g;
-            g.overlap = overlap[k];
-            g.normal = {nx[k], ny[k], nz[k]};
-            g.vRel = {vx[k], vy[k], vz[k]};
-            g.omegaRel = {wx[k], wy[k], wz[k]};
-            g.rEff = rEff[k], g.mEff = mEff[k], g.rollInertia = rollInertia[k];
+            const ContactGeometry g = in.geometry(k);
             PairCoefficients c;
             c.eStar = eStar[k], c.gStar = gStar[k], c.dampingFactor = damping[k];
             c.tangentialDampingFactor = tangentialDamping[k], c.friction = friction[k];
@@ -87,8 +113,23 @@ template <RollingLaw R> struct ContactBatch {
                 mx[k] = f.rollingTorque.x, my[k] = f.rollingTorque.y, mz[k] = f.rollingTorque.z;
                 rollX[k] = h.rolling.x, rollY[k] = h.rolling.y, rollZ[k] = h.rolling.z;
             }
+            in.store(k, g, f);
         }
     }
+
+    /// Evaluates the law in every lane on the stored geometry.
+    template <NormalLaw N, NormalDamping D> void evaluate(const ContactModel& model, double dt)
+    {
+        StoredLanes in{this};
+        evaluate<N, D>(model, dt, in);
+    }
+
+private:
+    struct StoredLanes {
+        const ContactBatch* batch;
+        ContactGeometry geometry(int k) const { return batch->storedGeometry(k); }
+        void store(int, const ContactGeometry&, const ContactForce&) {}
+    };
 };
 
 } // namespace pellet
