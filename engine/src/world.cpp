@@ -533,33 +533,80 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
     });
 }
 
+/// A batch of one wall's contacts: the particles' raw inputs, from which the geometry and the
+/// torque are computed in the law's SIMD lanes (ContactBatch::evaluate).
+template <RollingLaw R> struct WallLanes {
+    static constexpr int kWidth = ContactBatch<R>::kWidth;
+    std::uint32_t particle[kWidth]{};
+    double overlap[kWidth]{}, nx[kWidth]{}, ny[kWidth]{}, nz[kWidth]{}, radius[kWidth]{}, mass[kWidth]{};
+    double vx[kWidth]{}, vy[kWidth]{}, vz[kWidth]{}, wx[kWidth]{}, wy[kWidth]{}, wz[kWidth]{};
+    double tx[kWidth]{}, ty[kWidth]{}, tz[kWidth]{}; ///< output: the torque on the particle
+    Vec3 wallVelocity;
+
+    void set(int k, std::uint32_t i, double delta, const Vec3& n, const ParticleStore& P)
+    {
+        particle[k] = i;
+        overlap[k] = delta, nx[k] = n.x, ny[k] = n.y, nz[k] = n.z, radius[k] = P.radius[i], mass[k] = P.mass[i];
+        const Vec3 v = P.velocity[i], w = P.omega[i];
+        vx[k] = v.x, vy[k] = v.y, vz[k] = v.z, wx[k] = w.x, wy[k] = w.y, wz[k] = w.z;
+    }
+    Vec3 normal(int k) const { return {nx[k], ny[k], nz[k]}; }
+    Vec3 torque(int k) const { return {tx[k], ty[k], tz[k]}; }
+
+    ContactGeometry geometry(int k) const
+    {
+        const Vec3 n{nx[k], ny[k], nz[k]}, w{wx[k], wy[k], wz[k]};
+        const double a = radius[k];
+        const Vec3 vRel = Vec3{vx[k], vy[k], vz[k]} - wallVelocity - cross(a * w, n);
+        ContactGeometry g; // field by field, as PairLanes::geometry
+        g.overlap = overlap[k];
+        g.normal.x = n.x, g.normal.y = n.y, g.normal.z = n.z;
+        g.vRel.x = vRel.x, g.vRel.y = vRel.y, g.vRel.z = vRel.z;
+        g.omegaRel.x = w.x, g.omegaRel.y = w.y, g.omegaRel.z = w.z;
+        g.rEff = a;
+        g.mEff = mass[k];
+        g.rollInertia = 1.4 * mass[k] * a * a;
+        return g;
+    }
+    void store(int k, const ContactGeometry& g, const ContactForce& f)
+    {
+        // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact benchmarks
+        // (angular momentum is not conserved at a wall anyway).
+        const Vec3 t = -radius[k] * cross(g.normal, f.force) + f.rollingTorque;
+        tx[k] = t.x, ty[k] = t.y, tz[k] = t.z;
+    }
+};
+
 /// One wall's contacts over its candidates (every particle if the wall moved since the list was
 /// built). Templated on the wall's final type, so that its geometry is inlined into the loop.
 template <NormalLaw N, NormalDamping D, RollingLaw R, class W>
 WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, const CoefficientTable& coeff,
-                      const ContactModel& model, double dt, std::atomic<bool>& passedThrough)
+                      const std::optional<std::uint16_t>& common, const ContactModel& model, double dt,
+                      std::atomic<bool>& passedThrough)
 {
     const bool listed = wall.displacement() == c.displacementAtBuild;
     const std::size_t count = listed ? c.candidates.size() : P.size();
-    const Vec3 wallVelocity = wall.velocity();
     const std::uint16_t wallMaterial = wall.material();
+    const PairCoefficients* commonCoefficients = common ? &coeff(*common, wallMaterial) : nullptr;
     return deterministicReduce(
         count, WallLoad{},
-        [&](const IndexRange& range, WallLoad l) {
-            thread_local ContactBatch<R> batch; // scratch kept per thread, as the pair kernel's
+        [&, listed, commonCoefficients](const IndexRange& range, WallLoad l) {
+            // Scratch kept per thread, as the pair kernel's.
+            thread_local ContactBatch<R> batch;
+            thread_local WallLanes<R> lanes;
             batch.count = 0;
-            std::uint32_t particle[ContactBatch<R>::kWidth];
+            lanes.wallVelocity = wall.velocity();
+            if (commonCoefficients) batch.setCoefficients(*commonCoefficients);
             auto flush = [&] {
-                batch.template evaluate<N, D>(model, dt);
+                WallLanes<R>& in = lanes; // the thread's lanes, looked up once
+                batch.template evaluate<N, D>(model, dt, in);
                 for (int k = 0; k < batch.count; ++k) {
-                    const std::uint32_t i = particle[k];
-                    const Vec3 f = batch.force(k), n = batch.normal(k);
+                    const std::uint32_t i = in.particle[k];
+                    const Vec3 f = batch.force(k), n = in.normal(k);
                     P.force[i] += f;
-                    // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact
-                    // benchmarks (angular momentum is not conserved at a wall anyway).
-                    P.torque[i] += -P.radius[i] * cross(n, f) + batch.rollingTorque(k);
+                    P.torque[i] += in.torque(k);
                     c.force[i] = f;
-                    c.overlap[i] = batch.overlap[k];
+                    c.overlap[i] = in.overlap[k];
                     c.normalForce[i] = batch.fn[k];
                     c.normal[i] = n;
                     c.history[i] = batch.history(k);
@@ -571,31 +618,28 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
                 }
                 batch.count = 0;
             };
+            // Local pointers, as in the pair kernel.
+            const Vec3* const x = P.position.data();
+            const double* const radius = P.radius.data();
+            const std::uint16_t* const material = P.material.data();
+            const std::uint32_t* const candidate = c.candidates.data();
+            double* const overlap = c.overlap.data();
             for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                const std::size_t i = listed ? c.candidates[k] : k;
+                const std::size_t i = listed ? candidate[k] : k;
                 double delta;
                 Vec3 n;
-                if (!wall.touch(P.position[i], P.radius[i], delta, n)) {
-                    if (c.overlap[i] != 0.0) { // the contact just opened
+                if (!wall.touch(x[i], radius[i], delta, n)) {
+                    if (overlap[i] != 0.0) { // the contact just opened
                         c.history[i] = {};
                         c.force[i] = {};
-                        c.overlap[i] = c.normalForce[i] = 0.0;
+                        overlap[i] = c.normalForce[i] = 0.0;
                     }
                     continue;
                 }
-                if (delta > P.radius[i]) passedThrough.store(true, std::memory_order_relaxed);
-                const double a = P.radius[i];
-                ContactGeometry g;
-                g.overlap = delta;
-                g.normal = n;
-                g.vRel = P.velocity[i] - wallVelocity - cross(a * P.omega[i], n);
-                g.omegaRel = P.omega[i];
-                g.rEff = a;
-                g.mEff = P.mass[i];
-                g.rollInertia = 1.4 * P.mass[i] * a * a;
-                const int lane = batch.add(coeff(P.material[i], wallMaterial), c.history[i]);
-                batch.setGeometry(lane, g);
-                particle[lane] = std::uint32_t(i);
+                if (delta > radius[i]) passedThrough.store(true, std::memory_order_relaxed);
+                const int lane = commonCoefficients ? batch.add(c.history[i])
+                                                    : batch.add(coeff(material[i], wallMaterial), c.history[i]);
+                lanes.set(lane, std::uint32_t(i), delta, n, P);
                 if (batch.full()) flush();
             }
             if (batch.count > 0) flush();
@@ -613,7 +657,8 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
 template <NormalLaw N, NormalDamping D, RollingLaw R>
 std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique_ptr<Wall>>& walls,
                                  std::vector<WallContactColumn>& cols, const CoefficientTable& coeff,
-                                 const ContactModel& model, double dt, std::atomic<bool>& passedThrough)
+                                 const std::optional<std::uint16_t>& common, const ContactModel& model, double dt,
+                                 std::atomic<bool>& passedThrough)
 {
     // Wall by wall, over the particles that may touch it; each particle still receives its wall
     // forces in wall order, so the sums do not depend on the lists.
@@ -621,7 +666,7 @@ std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique
     for (std::size_t w = 0; w < walls.size(); ++w) {
         const Wall* wall = walls[w].get();
         auto run = [&](const auto& typed) {
-            loads[w] = wallContacts<N, D, R>(P, typed, cols[w], coeff, model, dt, passedThrough);
+            loads[w] = wallContacts<N, D, R>(P, typed, cols[w], coeff, common, model, dt, passedThrough);
         };
         if (const auto* plane = dynamic_cast<const PlaneWall*>(wall))
             run(*plane);
@@ -691,7 +736,7 @@ void World::computeForces()
     if (!walls.empty()) {
         dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
             mWallLoads =
-                wallKernel<N, D, R>(particles, walls, mWallContacts, mKernels->coeff, contactModel, dt, mPassedThrough);
+                wallKernel<N, D, R>(particles, walls, mWallContacts, coeff, common, contactModel, dt, mPassedThrough);
         });
     }
     lap(Profile::Walls);
