@@ -58,23 +58,48 @@ void BM_HertzContact(benchmark::State& state)
 }
 BENCHMARK(BM_HertzContact);
 
+/// Lanes that hold a batch's geometry as it is, so that the batched law is timed alone.
+struct StoredGeometry {
+    using Batch = ContactBatch<RollingLaw::None>;
+    double overlap[Batch::kWidth]{}, nx[Batch::kWidth]{}, ny[Batch::kWidth]{}, nz[Batch::kWidth]{};
+    double vx[Batch::kWidth]{}, vy[Batch::kWidth]{}, vz[Batch::kWidth]{}, rEff[Batch::kWidth]{}, mEff[Batch::kWidth]{};
+
+    void set(int k, const ContactGeometry& g)
+    {
+        overlap[k] = g.overlap, nx[k] = g.normal.x, ny[k] = g.normal.y, nz[k] = g.normal.z;
+        vx[k] = g.vRel.x, vy[k] = g.vRel.y, vz[k] = g.vRel.z;
+        rEff[k] = g.rEff, mEff[k] = g.mEff;
+    }
+    ContactGeometry geometry(int k) const
+    {
+        ContactGeometry g; // field by field, as the kernels' lanes
+        g.overlap = overlap[k];
+        g.normal.x = nx[k], g.normal.y = ny[k], g.normal.z = nz[k];
+        g.vRel.x = vx[k], g.vRel.y = vy[k], g.vRel.z = vz[k];
+        g.omegaRel.x = g.omegaRel.y = g.omegaRel.z = 0.0; // not read by the law without rolling
+        g.rEff = rEff[k], g.mEff = mEff[k];
+        return g;
+    }
+    void store(int, const ContactGeometry&, const ContactForce&) {}
+};
+
 /// The same contacts through the batched law of the kernels (SIMD lanes).
 void BM_HertzContactBatch(benchmark::State& state)
 {
     const HertzContacts c;
-    using Batch = ContactBatch<RollingLaw::None>;
-    std::vector<Batch> batches(c.geometry.size() / Batch::kWidth);
-    for (std::size_t k = 0; k < c.geometry.size(); ++k) {
-        Batch& b = batches[k / Batch::kWidth];
-        b.setGeometry(b.add(c.table(0, 0), {}), c.geometry[k]);
-    }
+    using Batch = StoredGeometry::Batch;
+    const std::size_t n = c.geometry.size() / Batch::kWidth;
+    std::vector<Batch> batches(n);
+    std::vector<StoredGeometry> lanes(n);
+    for (std::size_t k = 0; k < c.geometry.size(); ++k)
+        lanes[k / Batch::kWidth].set(batches[k / Batch::kWidth].add(c.table(0, 0), {}), c.geometry[k]);
     for (auto _ : state) {
-        for (auto& b : batches) {
-            b.evaluate<NormalLaw::Hertz, NormalDamping::Viscoelastic>(c.model, 1e-5);
-            benchmark::DoNotOptimize(b.fx);
+        for (std::size_t b = 0; b < n; ++b) {
+            batches[b].evaluate<NormalLaw::Hertz, NormalDamping::Viscoelastic>(c.model, 1e-5, lanes[b]);
+            benchmark::DoNotOptimize(batches[b].fx);
         }
     }
-    state.SetItemsProcessed(state.iterations() * std::int64_t(batches.size() * Batch::kWidth));
+    state.SetItemsProcessed(state.iterations() * std::int64_t(n * Batch::kWidth));
 }
 BENCHMARK(BM_HertzContactBatch);
 

@@ -1,12 +1,13 @@
 #pragma once
 /// @file contact_batch.hpp
 /// A batch of contacts for one evaluation of the law in SIMD lanes. The kernels find touching
-/// contacts one by one (scalar, with their geometry), store each as a lane of columns here, and
-/// evaluate a full batch at once: the law's chain of square roots and divisions then runs at the
-/// vector units' throughput instead of one contact's latency at a time (docs/ARCHITECTURE.md,
-/// "Contact kernels"). Every evaluation covers all kWidth lanes, the unused ones holding an
-/// earlier contact's inputs, so that each contact goes through the same instructions whatever
-/// its lane or the batch's fill: the results do not depend on how contacts fall into batches.
+/// contacts one by one, store each contact's coefficients and history as a lane of columns here
+/// and its raw inputs in lanes of their own, and evaluate a full batch at once: the geometry,
+/// the law's chain of square roots and divisions and the torques then run at the vector units'
+/// throughput instead of one contact's latency at a time (docs/ARCHITECTURE.md, "Contact
+/// kernels"). Every evaluation covers all kWidth lanes, the unused ones holding an earlier
+/// contact's inputs, so that each contact goes through the same instructions whatever its lane
+/// or the batch's fill: the results do not depend on how contacts fall into batches.
 
 #include "pellet/engine/contact_model.hpp"
 
@@ -17,23 +18,18 @@ namespace pellet {
 template <RollingLaw R> struct ContactBatch {
     static constexpr int kWidth = 8;
     int count = 0;
-    // Inputs: geometry, coefficients, history (updated in place).
-    double overlap[kWidth]{}, nx[kWidth]{}, ny[kWidth]{}, nz[kWidth]{};
-    double vx[kWidth]{}, vy[kWidth]{}, vz[kWidth]{};
-    double wx[kWidth]{}, wy[kWidth]{}, wz[kWidth]{}; ///< omegaRel (rolling laws only)
-    double rEff[kWidth]{}, mEff[kWidth]{}, rollInertia[kWidth]{};
+    // Inputs: coefficients, history (updated in place).
     double eStar[kWidth]{}, gStar[kWidth]{}, damping[kWidth]{}, tangentialDamping[kWidth]{};
     double friction[kWidth]{}, rollingFriction[kWidth]{};
     double xiX[kWidth]{}, xiY[kWidth]{}, xiZ[kWidth]{}, stiffness[kWidth]{};
     double rollX[kWidth]{}, rollY[kWidth]{}, rollZ[kWidth]{};
     // Outputs.
     double fx[kWidth]{}, fy[kWidth]{}, fz[kWidth]{}, fn[kWidth]{};
-    double mx[kWidth]{}, my[kWidth]{}, mz[kWidth]{}; ///< rolling torque
 
     bool full() const { return count == kWidth; }
 
     /// Stores a contact's coefficients and history in the next lane and returns the lane; its
-    /// geometry is the caller's to store (setGeometry, or lanes that compute it).
+    /// raw inputs are the caller's lanes' to store.
     int add(const PairCoefficients& c, const ContactHistory& h)
     {
         setCoefficients(count, c);
@@ -58,43 +54,19 @@ template <RollingLaw R> struct ContactBatch {
         tangentialDamping[k] = c.tangentialDampingFactor, friction[k] = c.friction;
         if constexpr (R != RollingLaw::None) rollingFriction[k] = c.rollingFriction;
     }
-    void setGeometry(int k, const ContactGeometry& g)
-    {
-        overlap[k] = g.overlap, nx[k] = g.normal.x, ny[k] = g.normal.y, nz[k] = g.normal.z;
-        vx[k] = g.vRel.x, vy[k] = g.vRel.y, vz[k] = g.vRel.z;
-        rEff[k] = g.rEff, mEff[k] = g.mEff;
-        if constexpr (R != RollingLaw::None) {
-            wx[k] = g.omegaRel.x, wy[k] = g.omegaRel.y, wz[k] = g.omegaRel.z;
-            rollInertia[k] = g.rollInertia;
-        }
-    }
 
-    Vec3 normal(int k) const { return {nx[k], ny[k], nz[k]}; }
     Vec3 force(int k) const { return {fx[k], fy[k], fz[k]}; }
-    Vec3 rollingTorque(int k) const { return {mx[k], my[k], mz[k]}; }
     ContactHistory history(int k) const
     {
         return {{xiX[k], xiY[k], xiZ[k]}, {rollX[k], rollY[k], rollZ[k]}, stiffness[k]};
     }
 
-    /// The geometry a lane holds (stored by setGeometry).
-    ContactGeometry storedGeometry(int k) const
-    {
-        ContactGeometry g;
-        g.overlap = overlap[k];
-        g.normal = {nx[k], ny[k], nz[k]};
-        g.vRel = {vx[k], vy[k], vz[k]};
-        g.omegaRel = {wx[k], wy[k], wz[k]};
-        g.rEff = rEff[k], g.mEff = mEff[k], g.rollInertia = rollInertia[k];
-        return g;
-    }
-
     /// Evaluates the law in every lane, on the geometry in.geometry(k), and hands each lane's
-    /// geometry and force to in.store(k, g, f) in the same loop: lanes that derive the geometry
-    /// from raw inputs, or the members' torques from the force, keep them in vector registers
-    /// instead of storing them and reading them back. Forces, F_n and histories are stored in
-    /// the batch's lanes. Never inlined: inlined into a kernel that holds its lanes
-    /// thread_local, the loop no longer vectorised.
+    /// geometry and force to in.store(k, g, f) in the same loop (the torques, with the rolling
+    /// torque): lanes that derive the geometry from raw inputs keep it in vector registers
+    /// instead of storing it and reading it back. Forces, F_n and histories are stored in the
+    /// batch's lanes. Never inlined: inlined into a kernel that holds its lanes thread_local,
+    /// the loop no longer vectorised.
     template <NormalLaw N, NormalDamping D, class Lanes>
     [[gnu::noinline]] void evaluate(const ContactModel& model, double dt, Lanes& in)
     {
@@ -109,27 +81,10 @@ template <RollingLaw R> struct ContactBatch {
             const ContactForce f = evaluateContact<N, D, R>(model, c, g, h, dt);
             fx[k] = f.force.x, fy[k] = f.force.y, fz[k] = f.force.z, fn[k] = f.normalForce;
             xiX[k] = h.tangential.x, xiY[k] = h.tangential.y, xiZ[k] = h.tangential.z, stiffness[k] = h.stiffness;
-            if constexpr (R != RollingLaw::None) {
-                mx[k] = f.rollingTorque.x, my[k] = f.rollingTorque.y, mz[k] = f.rollingTorque.z;
-                rollX[k] = h.rolling.x, rollY[k] = h.rolling.y, rollZ[k] = h.rolling.z;
-            }
+            if constexpr (R != RollingLaw::None) rollX[k] = h.rolling.x, rollY[k] = h.rolling.y, rollZ[k] = h.rolling.z;
             in.store(k, g, f);
         }
     }
-
-    /// Evaluates the law in every lane on the stored geometry.
-    template <NormalLaw N, NormalDamping D> void evaluate(const ContactModel& model, double dt)
-    {
-        StoredLanes in{this};
-        evaluate<N, D>(model, dt, in);
-    }
-
-private:
-    struct StoredLanes {
-        const ContactBatch* batch;
-        ContactGeometry geometry(int k) const { return batch->storedGeometry(k); }
-        void store(int, const ContactGeometry&, const ContactForce&) {}
-    };
 };
 
 } // namespace pellet
