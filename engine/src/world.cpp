@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -180,8 +181,9 @@ struct CellGrid {
     std::array<std::int64_t, 3> count{1, 1, 1};
     std::array<bool, 3> wraps{};
     std::vector<std::uint32_t> start; // ncell + 1
-    std::vector<std::uint32_t> items;
+    std::vector<std::uint32_t> items; // by cell, each cell's in ascending order
     std::vector<std::uint32_t> cellOf;
+    std::vector<std::array<std::int32_t, 3>> coordOf; // the cell's coordinates, of each particle
 
     CellGrid(const std::vector<Vec3>& x, double cellSize, const Periodic& periodic = {})
     {
@@ -213,9 +215,11 @@ struct CellGrid {
         }
         const std::size_t ncell = std::size_t(count[0] * count[1] * count[2]);
         cellOf.resize(n);
+        coordOf.resize(n);
         start.assign(ncell + 1, 0);
         for (std::size_t i = 0; i < n; ++i) {
-            cellOf[i] = std::uint32_t(linear(coord(x[i], 0), coord(x[i], 1), coord(x[i], 2)));
+            for (int k = 0; k < 3; ++k) coordOf[i][std::size_t(k)] = std::int32_t(coord(x[i], k));
+            cellOf[i] = std::uint32_t(linear(coordOf[i][0], coordOf[i][1], coordOf[i][2]));
             ++start[cellOf[i] + 1];
         }
         std::partial_sum(start.begin(), start.end(), start.begin());
@@ -232,14 +236,15 @@ struct CellGrid {
         return (iz * count[1] + iy) * count[0] + ix;
     }
 
-    /// Calls f(j) for every particle in the 27 cells around cell c (wrapped along periodic
-    /// axes, which have at least three cells, so no cell is visited twice).
-    template <class F> void forNeighborCells(std::uint32_t c, F&& f) const
+    /// Calls f(j) for every particle j > i in the 27 cells around particle i's (wrapped along
+    /// periodic axes, which have at least three cells, so no cell is visited twice). A cell's
+    /// items ascend, so its scan stops at the first j <= i from the top.
+    template <class F> void forLaterNeighbors(std::uint32_t i, F&& f) const
     {
-        const std::int64_t at[3] = {c % count[0], (c / count[0]) % count[1], c / (count[0] * count[1])};
+        const std::array<std::int32_t, 3>& at = coordOf[i];
         std::int64_t q[3];
         auto axis = [&](int k, std::int64_t d) {
-            q[k] = at[k] + d;
+            q[k] = at[std::size_t(k)] + d;
             if (wraps[std::size_t(k)]) q[k] = (q[k] + count[std::size_t(k)]) % count[std::size_t(k)];
             return q[k] >= 0 && q[k] < count[std::size_t(k)];
         };
@@ -250,7 +255,7 @@ struct CellGrid {
                 for (std::int64_t dx = -1; dx <= 1; ++dx) {
                     if (!axis(0, dx)) continue;
                     const std::int64_t k = linear(q[0], q[1], q[2]);
-                    for (std::uint32_t p = start[k]; p < start[k + 1]; ++p) f(items[p]);
+                    for (std::uint32_t p = start[k + 1]; p > start[k] && items[p - 1] > i; --p) f(items[p - 1]);
                 }
             }
         }
@@ -312,27 +317,33 @@ void World::buildPairList()
     const bool common = std::all_of(m.begin(), m.end(), [&](std::uint16_t k) { return k == m[0]; });
     mKernels->commonMaterial = common ? std::optional<std::uint16_t>(m[0]) : std::nullopt;
 
-    auto visit = [&](std::size_t i, auto&& emit) {
-        grid.forNeighborCells(grid.cellOf[i], [&](std::uint32_t j) {
-            if (j <= i) return;
-            const double cut = r[i] + r[j] + skin;
-            if (norm2(periodic.image(x[i] - x[j])) < cut * cut) emit(j);
-        });
+    // One scan of the cells per particle: each range of particles collects its partners in a
+    // buffer of its own, copied into place once all are counted. The list does not depend on
+    // the ranges, since each particle's partners are then sorted.
+    struct Found {
+        std::size_t begin;
+        std::vector<std::uint32_t> partners;
     };
+    std::vector<Found> found;
+    std::mutex foundMutex;
     std::vector<std::uint32_t> count(n);
-    forEachIndex(n, [&](std::size_t i) {
-        std::uint32_t c = 0;
-        visit(i, [&](std::uint32_t) { ++c; });
-        count[i] = c;
+    forEachRange(n, [&](const IndexRange& range) {
+        Found f{range.begin(), {}};
+        for (std::size_t i = range.begin(); i != range.end(); ++i) {
+            const std::size_t first = f.partners.size();
+            grid.forLaterNeighbors(std::uint32_t(i), [&](std::uint32_t j) {
+                const double cut = r[i] + r[j] + skin;
+                if (norm2(periodic.image(x[i] - x[j])) < cut * cut) f.partners.push_back(j);
+            });
+            std::sort(f.partners.begin() + std::ptrdiff_t(first), f.partners.end()); // canonical order
+            count[i] = std::uint32_t(f.partners.size() - first);
+        }
+        const std::lock_guard lock(foundMutex);
+        found.push_back(std::move(f));
     });
     for (std::size_t i = 0; i < n; ++i) L.offset[i + 1] = L.offset[i] + count[i];
     L.partner.resize(L.offset[n]);
-    forEachIndex(n, [&](std::size_t i) {
-        std::uint32_t* out = L.partner.data() + L.offset[i];
-        std::uint32_t* p = out;
-        visit(i, [&](std::uint32_t j) { *p++ = j; });
-        std::sort(out, p); // canonical order, independent of the cell scan
-    });
+    for (const Found& f : found) std::copy(f.partners.begin(), f.partners.end(), L.partner.begin() + L.offset[f.begin]);
 
     const std::size_t np = L.partner.size();
     L.revOffset.assign(n + 1, 0);
