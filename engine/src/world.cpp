@@ -302,6 +302,7 @@ void World::buildPairList()
     PairList& L = mPairs;
     L.offset.assign(n + 1, 0);
     L.partner.clear();
+    L.first.clear();
     if (n == 0) {
         L.revOffset.assign(1, 0);
         L.revPair.clear();
@@ -343,6 +344,8 @@ void World::buildPairList()
     });
     for (std::size_t i = 0; i < n; ++i) L.offset[i + 1] = L.offset[i] + count[i];
     L.partner.resize(L.offset[n]);
+    L.first.resize(L.offset[n]);
+    for (std::size_t i = 0; i < n; ++i) std::fill(L.first.begin() + L.offset[i], L.first.begin() + L.offset[i + 1], i);
     for (const Found& f : found) std::copy(f.partners.begin(), f.partners.end(), L.partner.begin() + L.offset[f.begin]);
 
     const std::size_t np = L.partner.size();
@@ -509,36 +512,34 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
         const std::uint32_t* const offset = L.offset.data();
         const std::uint32_t* const partner = L.partner.data();
         double* const overlap = L.overlap.data();
-        for (std::size_t i = range.begin(); i != range.end(); ++i) {
-            const double ri = radius[i];
-            const Vec3 xi = x[i];
-            const std::uint32_t end = offset[i + 1];
-            for (std::uint32_t p = offset[i]; p < end; ++p) {
-                if (prefetch && p + kPrefetchAhead < pairCount) {
-                    const std::uint32_t ahead = partner[p + kPrefetchAhead];
-                    __builtin_prefetch(&x[ahead]);
-                    __builtin_prefetch(&P.velocity[ahead]);
-                    __builtin_prefetch(&P.omega[ahead]);
-                    __builtin_prefetch(&radius[ahead]);
-                    __builtin_prefetch(&P.mass[ahead]);
-                }
-                const std::uint32_t j = partner[p];
-                const double rsum = ri + radius[j];
-                const Vec3 d = wraps ? periodic.image(xi - x[j]) : xi - x[j];
-                if (norm2(d) >= rsum * rsum) {
-                    // Open contacts hold zeros; write only when one opens, to spare memory traffic.
-                    if (overlap[p] != 0.0) {
-                        L.history[p] = {};
-                        L.force[p] = L.torqueSecond[p] = {};
-                        overlap[p] = L.normalForce[p] = 0.0;
-                    }
-                    continue;
-                }
-                const int k =
-                    common ? batch.add(L.history[p]) : batch.add(coeff(material[i], material[j]), L.history[p]);
-                lanes.set(k, p, std::uint32_t(i), d, P, j);
-                if (batch.full()) flush();
+        // One flat loop over the range's pairs: a loop per first member (2-4 pairs in a bed) lost
+        // a mispredicted exit per particle.
+        const std::uint32_t* const first = L.first.data();
+        const std::uint32_t pairEnd = offset[range.end()];
+        for (std::uint32_t p = offset[range.begin()]; p < pairEnd; ++p) {
+            if (prefetch && p + kPrefetchAhead < pairCount) {
+                const std::uint32_t ahead = partner[p + kPrefetchAhead];
+                __builtin_prefetch(&x[ahead]);
+                __builtin_prefetch(&P.velocity[ahead]);
+                __builtin_prefetch(&P.omega[ahead]);
+                __builtin_prefetch(&radius[ahead]);
+                __builtin_prefetch(&P.mass[ahead]);
             }
+            const std::uint32_t i = first[p], j = partner[p];
+            const double rsum = radius[i] + radius[j];
+            const Vec3 d = wraps ? periodic.image(x[i] - x[j]) : x[i] - x[j];
+            if (norm2(d) >= rsum * rsum) {
+                // Open contacts hold zeros; write only when one opens, to spare memory traffic.
+                if (overlap[p] != 0.0) {
+                    L.history[p] = {};
+                    L.force[p] = L.torqueSecond[p] = {};
+                    overlap[p] = L.normalForce[p] = 0.0;
+                }
+                continue;
+            }
+            const int k = common ? batch.add(L.history[p]) : batch.add(coeff(material[i], material[j]), L.history[p]);
+            lanes.set(k, p, i, d, P, j);
+            if (batch.full()) flush();
         }
         if (batch.count > 0) flush();
     });
@@ -729,17 +730,23 @@ void World::computeForces()
         pairKernel<N, D, R>(particles, mPairs, coeff, common ? &coeff(*common, *common) : nullptr, contactModel, dt,
                             settings.periodic, mPassedThrough);
     });
-    forEachIndex(
+    // The second members' shares, summed onto each in its pairs' order: one flat loop over a
+    // range's entries (a loop per particle lost a mispredicted exit each).
+    forEachRange(
         n,
-        [&](std::size_t i) {
-            Vec3 f = particles.force[i], t = particles.torque[i];
-            for (std::uint32_t q = mPairs.revOffset[i]; q < mPairs.revOffset[i + 1]; ++q) {
-                const std::uint32_t p = mPairs.revPair[q];
-                f -= mPairs.force[p];
-                t += mPairs.torqueSecond[p];
+        [&](const IndexRange& range) {
+            const std::uint32_t* const revPair = mPairs.revPair.data();
+            const std::uint32_t* const partner = mPairs.partner.data();
+            const Vec3* const pairForce = mPairs.force.data();
+            const Vec3* const pairTorque = mPairs.torqueSecond.data();
+            Vec3* const force = particles.force.data();
+            Vec3* const torque = particles.torque.data();
+            const std::uint32_t end = mPairs.revOffset[range.end()];
+            for (std::uint32_t q = mPairs.revOffset[range.begin()]; q < end; ++q) {
+                const std::uint32_t p = revPair[q], i = partner[p];
+                force[i] -= pairForce[p];
+                torque[i] += pairTorque[p];
             }
-            particles.force[i] = f;
-            particles.torque[i] = t;
         },
         kLightInlineMax);
     lap(Profile::Contacts);

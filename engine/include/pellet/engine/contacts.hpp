@@ -35,6 +35,7 @@ struct PairList {
     // Topology (rebuilt when the skin is exceeded).
     std::vector<std::uint32_t> offset;    ///< N + 1
     std::vector<std::uint32_t> partner;   ///< j of each pair
+    std::vector<std::uint32_t> first;     ///< i of each pair (the kernel scans pairs, not particles)
     std::vector<std::uint32_t> revOffset; ///< N + 1: pairs in which a particle is the second member
     std::vector<std::uint32_t> revPair;   ///< pair indices, ordered
     std::vector<Vec3> referencePosition;  ///< positions at the last build
