@@ -545,6 +545,8 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
     });
 }
 
+inline void assign(Vec3& to, const Vec3& from) { to.x = from.x, to.y = from.y, to.z = from.z; }
+
 /// A batch of one wall's contacts: the particles' raw inputs, from which the geometry and the
 /// torque are computed in the law's SIMD lanes (ContactBatch::evaluate).
 template <RollingLaw R> struct WallLanes {
@@ -612,22 +614,26 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
             auto flush = [&] {
                 WallLanes<R>& in = lanes; // the thread's lanes, looked up once
                 batch.template evaluate<N, D>(model, dt, in);
+                WallLoad sum = l; // in registers over the batch, not through the capture
                 for (int k = 0; k < batch.count; ++k) {
                     const std::uint32_t i = in.particle[k];
                     const Vec3 f = batch.force(k), n = in.normal(k);
                     P.force[i] += f;
                     P.torque[i] += in.torque(k);
-                    c.force[i] = f;
+                    // Field by field: a whole Vec3 copied from lanes was built on the stack and
+                    // read back wider than it was written (a stalled store forwarding).
+                    assign(c.force[i], f);
                     c.overlap[i] = in.overlap[k];
                     c.normalForce[i] = batch.fn[k];
-                    c.normal[i] = n;
+                    assign(c.normal[i], n);
                     c.history[i] = batch.history(k);
                     const Vec3 fnVec = batch.fn[k] * n;
-                    l.normal -= fnVec;
-                    l.tangential -= f - fnVec;
-                    l.normalMagnitude += batch.fn[k];
-                    ++l.contacts;
+                    sum.normal -= fnVec;
+                    sum.tangential -= f - fnVec;
+                    sum.normalMagnitude += batch.fn[k];
+                    ++sum.contacts;
                 }
+                l = sum;
                 batch.count = 0;
             };
             // Local pointers, as in the pair kernel.
