@@ -38,3 +38,9 @@ endif()
 add_executable(pellet-tradeoff tradeoff.cpp)
 target_compile_definitions(pellet-tradeoff PRIVATE PELLET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(pellet-tradeoff PRIVATE pellet_scenarios pellet_warnings)
+if(PELLET_BUILD_TESTS)
+  # Every run 1/50 as long, one round: the program works end to end (the box's rows ran last).
+  add_test(NAME BenchSmoke.Tradeoff COMMAND pellet-tradeoff --smoke ${CMAKE_CURRENT_BINARY_DIR}/tradeoff-smoke.md)
+  set_tests_properties(BenchSmoke.Tradeoff PROPERTIES PASS_REGULAR_EXPRESSION
+                       "reorder every 100: [0-9.e+-]+ ns.*pellet-tradeoff: wrote ")
+endif()
