@@ -510,11 +510,11 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
         const double* const radius = P.radius.data();
         const std::uint16_t* const material = P.material.data();
         const std::uint32_t* const offset = L.offset.data();
+        const std::uint32_t* const first = L.first.data();
         const std::uint32_t* const partner = L.partner.data();
         double* const overlap = L.overlap.data();
         // One flat loop over the range's pairs: a loop per first member (2-4 pairs in a bed) lost
         // a mispredicted exit per particle.
-        const std::uint32_t* const first = L.first.data();
         const std::uint32_t pairEnd = offset[range.end()];
         for (std::uint32_t p = offset[range.begin()]; p < pairEnd; ++p) {
             if (prefetch && p + kPrefetchAhead < pairCount) {
