@@ -1,5 +1,6 @@
 #include "pellet/engine/world.hpp"
 
+#include "kicks.hpp"
 #include "pellet/engine/contact_batch.hpp"
 #include "pellet/engine/parallel.hpp"
 
@@ -775,51 +776,6 @@ void World::computeForces()
 
 namespace {
 
-/// The columns the kicks read and write, as raw pointers held in registers: through the
-/// store's vectors, every double written could alias the time step or a reduction's partial,
-/// which were then reloaded (or kept on the stack) at every particle.
-template <bool Implicit> struct KickColumns {
-    Vec3* __restrict velocity;
-    Vec3* __restrict omega;
-    Vec3* __restrict force; // zeroed by the first half kick
-    Vec3* __restrict torque;
-    const double* __restrict invMass;
-    const double* __restrict invInertia;
-    const std::uint8_t* __restrict flags;
-    const double* __restrict coefficient; // implicit force (Implicit only)
-    const Vec3* __restrict target;
-    Vec3* __restrict impulse;
-
-    explicit KickColumns(ParticleStore& P)
-        : velocity(P.velocity.data()), omega(P.omega.data()), force(P.force.data()), torque(P.torque.data()),
-          invMass(P.invMass.data()), invInertia(P.invInertia.data()), flags(P.flags.data()),
-          coefficient(Implicit ? P.implicitForce.coefficient.data() : nullptr),
-          target(Implicit ? P.implicitForce.target.data() : nullptr),
-          impulse(Implicit ? P.implicitForce.impulse.data() : nullptr)
-    {
-    }
-
-    bool fixed(std::size_t i) const { return (flags[i] & kFlagFixed) != 0; }
-
-    /// v += h F/m and omega += h T/I, with the store's implicit linear force K (u - v) (if
-    /// enabled) taken at the new velocity: v' = (v + h F/m + h (K/m) u) / (1 + h K/m); its
-    /// impulse h K (u - v') is recorded. A fixed particle keeps its velocity and spin but still
-    /// records the impulse (a frozen bed's drag).
-    void kick(std::size_t i, double h, bool isFixed) const
-    {
-        if (!isFixed) {
-            if constexpr (Implicit) {
-                const double hk = h * coefficient[i] * invMass[i];
-                velocity[i] = (1.0 / (1.0 + hk)) * (velocity[i] + (h * invMass[i]) * force[i] + hk * target[i]);
-            } else {
-                velocity[i] += (h * invMass[i]) * force[i];
-            }
-            omega[i] += (h * invInertia[i]) * torque[i];
-        }
-        if constexpr (Implicit) impulse[i] += (h * coefficient[i]) * (target[i] - velocity[i]);
-    }
-};
-
 /// Calls f.template operator()<Implicit>() with the store's implicit force as a compile-time
 /// value, so that the kicks' loops carry no test of it.
 template <class F> auto withImplicit(const ParticleStore& P, F&& f)
@@ -831,6 +787,7 @@ template <class F> auto withImplicit(const ParticleStore& P, F&& f)
 
 bool World::firstHalfKick(double& maxDisplacement2)
 {
+    using kicks::FourLanes, kicks::OneLane;
     const double dt = settings.dt, h = 0.5 * settings.dt;
     auto& P = particles;
     // The largest displacement since the list was built (max is exact in any order), and a
@@ -842,23 +799,14 @@ bool World::firstHalfKick(double& maxDisplacement2)
         return orderFreeReduce(
             P.size(), Drift{},
             [&, dt, h](const IndexRange& r, Drift m) {
-                const KickColumns<Implicit> c(P);
-                Vec3* __restrict position = P.position.data();
-                const Vec3* __restrict ref = mPairs.referencePosition.data();
-                double max2 = m.max2, probe = m.probe;
-                for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                    const bool fixed = c.fixed(i);
-                    c.kick(i, h, fixed);
-                    // Used up: zeroed here for the step's sums, while the lines are in cache
-                    // (a separate pass was a serial write of 48 B per particle).
-                    c.force[i] = c.torque[i] = {};
-                    if (fixed) continue;
-                    position[i] += dt * c.velocity[i];
-                    const Vec3 x = position[i];
-                    probe += 0.0 * (x.x + x.y + x.z);
-                    max2 = std::max(max2, norm2(x - ref[i]));
-                }
-                return Drift{max2, probe};
+                const kicks::Columns<Implicit> c(P);
+                const Vec3* const ref = mPairs.referencePosition.data();
+                FourLanes::Value max4{}, probe4{};
+                std::size_t i = r.begin();
+                for (; i + FourLanes::kWidth <= r.end(); i += FourLanes::kWidth)
+                    kicks::firstHalf<FourLanes>(c, ref, i, h, dt, max4, probe4);
+                for (; i != r.end(); ++i) kicks::firstHalf<OneLane>(c, ref, i, h, dt, m.max2, m.probe);
+                return Drift{std::max(m.max2, FourLanes::maximum(max4)), m.probe + FourLanes::sum(probe4)};
             },
             [](Drift a, const Drift& b) {
                 return Drift{std::max(a.max2, b.max2), a.probe + b.probe};
@@ -871,6 +819,7 @@ bool World::firstHalfKick(double& maxDisplacement2)
 
 bool World::secondHalfKick()
 {
+    using kicks::FourLanes, kicks::OneLane;
     const double h = 0.5 * settings.dt;
     auto& P = particles;
     // A sum of the state's components is finite exactly when all are (a NaN or an infinity
@@ -878,16 +827,14 @@ bool World::secondHalfKick()
     const double probe = withImplicit(P, [&]<bool Implicit>() {
         return orderFreeReduce(
             P.size(), 0.0,
-            [&, h](const IndexRange& r, double partial) {
-                const KickColumns<Implicit> c(P);
-                const Vec3* __restrict position = P.position.data();
-                double sum = partial;
-                for (std::size_t i = r.begin(); i != r.end(); ++i) {
-                    c.kick(i, h, c.fixed(i));
-                    const Vec3 s = c.velocity[i] + c.omega[i] + position[i];
-                    sum += 0.0 * (s.x + s.y + s.z);
-                }
-                return sum;
+            [&, h](const IndexRange& r, double sum) {
+                const kicks::Columns<Implicit> c(P);
+                FourLanes::Value probe4{};
+                std::size_t i = r.begin();
+                for (; i + FourLanes::kWidth <= r.end(); i += FourLanes::kWidth)
+                    kicks::secondHalf<FourLanes>(c, i, h, probe4);
+                for (; i != r.end(); ++i) kicks::secondHalf<OneLane>(c, i, h, sum);
+                return sum + FourLanes::sum(probe4);
             },
             [](double a, double b) { return a + b; }, // 0 or not finite, in any order
             kLightInlineMax);
