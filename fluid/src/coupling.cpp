@@ -356,8 +356,21 @@ public:
         auto sampleSampled = [&](const Stencil& s, const std::vector<Vec3>& f) {
             return layered ? sampleByLayer(s, f, perLayer) : sample(s, f);
         };
+        // The fields were written by the fluid's thread, on the other core: every line read is
+        // a miss. The stencils first, each cell's lines requested as it is found, so that the
+        // misses overlap instead of stalling the sampling one after another.
+        mStencils.resize(n);
         for (std::size_t i = 0; i < n; ++i) {
-            const Stencil s = trilinear(*mGrid, P.position[i]);
+            mStencils[i] = trilinear(*mGrid, P.position[i]);
+            const Stencil& s = mStencils[i];
+            for (int k = 0; k < s.count; ++k) {
+                const auto c = std::size_t(s.cell[std::size_t(k)]);
+                __builtin_prefetch(&mEpsCurrent[c]);
+                __builtin_prefetch(&fluidVelocity[c]);
+            }
+        }
+        for (std::size_t i = 0; i < n; ++i) {
+            const Stencil& s = mStencils[i];
             mD[i] = 2.0 * P.radius[i];
             if (s.count == 0) { // outside the fluid region: no fluid force
                 mEpsP[i] = 1.0, mRe[i] = 1e-12, mSlipTarget[i] = P.velocity[i];
@@ -615,6 +628,7 @@ private:
     std::vector<Vec3> mCellCenters;
     std::vector<double> mEpsP, mRe, mD, mFhat;
     std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag;
+    std::vector<Stencil> mStencils;                                    ///< addFluidForces' scratch
     std::vector<Vec3> mSampledPressureGradient, mSampledViscousStress; ///< per cell, or per layer (layered models)
     // The fluid step being solved: its inputs, captured from the particles, and its results.
     double mStepInterval = 0.0, mStepTime = 0.0;
