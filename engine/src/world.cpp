@@ -13,6 +13,7 @@
 #include <mutex>
 #include <numeric>
 #include <sstream>
+#include <typeinfo>
 
 #include <tbb/parallel_sort.h>
 
@@ -674,27 +675,28 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
 }
 
 template <NormalLaw N, NormalDamping D, RollingLaw R>
-std::vector<WallLoad> wallKernel(ParticleStore& P, const std::vector<std::unique_ptr<Wall>>& walls,
-                                 std::vector<WallContactColumn>& cols, const CoefficientTable& coeff,
-                                 const std::optional<std::uint16_t>& common, const ContactModel& model, double dt,
-                                 std::atomic<bool>& passedThrough)
+void wallKernel(ParticleStore& P, const std::vector<std::unique_ptr<Wall>>& walls, std::vector<WallContactColumn>& cols,
+                const CoefficientTable& coeff, const std::optional<std::uint16_t>& common, const ContactModel& model,
+                double dt, std::atomic<bool>& passedThrough, std::vector<WallLoad>& loads)
 {
     // Wall by wall, over the particles that may touch it; each particle still receives its wall
     // forces in wall order, so the sums do not depend on the lists.
-    std::vector<WallLoad> loads(walls.size());
+    loads.resize(walls.size());
     for (std::size_t w = 0; w < walls.size(); ++w) {
-        const Wall* wall = walls[w].get();
+        const Wall& wall = *walls[w];
         auto run = [&](const auto& typed) {
             loads[w] = wallContacts<N, D, R>(P, typed, cols[w], coeff, common, model, dt, passedThrough);
         };
-        if (const auto* plane = dynamic_cast<const PlaneWall*>(wall))
-            run(*plane);
-        else if (const auto* cylinder = dynamic_cast<const CylinderWall*>(wall))
-            run(*cylinder);
+        // The exact type, not a dynamic_cast: the walls' classes are final, and a dynamic_cast
+        // walked the type hierarchy every step (about 90 instructions a wall).
+        const std::type_info& type = typeid(wall);
+        if (type == typeid(PlaneWall))
+            run(static_cast<const PlaneWall&>(wall));
+        else if (type == typeid(CylinderWall))
+            run(static_cast<const CylinderWall&>(wall));
         else
-            run(*wall);
+            run(wall);
     }
-    return loads;
 }
 
 /// Calls f.template operator()<N, D, R>() with the model's parts as compile-time values.
@@ -760,8 +762,8 @@ void World::computeForces()
 
     if (!walls.empty()) {
         dispatch(contactModel, [&]<NormalLaw N, NormalDamping D, RollingLaw R>() {
-            mWallLoads =
-                wallKernel<N, D, R>(particles, walls, mWallContacts, coeff, common, contactModel, dt, mPassedThrough);
+            wallKernel<N, D, R>(particles, walls, mWallContacts, coeff, common, contactModel, dt, mPassedThrough,
+                                mWallLoads);
         });
     }
     lap(Profile::Walls);
