@@ -89,9 +89,8 @@ struct FourLanes {
     /// Particle k's scalar on the lanes of its components: s0 s0 s0 s1 | s1 s1 s2 s2 | s2 s3 s3 s3.
     template <class T> static Three<T> spread(const T& s)
     {
-        using Index = std::int64_t __attribute__((vector_size(32)));
-        return {__builtin_shuffle(s, Index{0, 0, 0, 1}), __builtin_shuffle(s, Index{1, 1, 2, 2}),
-                __builtin_shuffle(s, Index{2, 3, 3, 3})};
+        return {__builtin_shufflevector(s, s, 0, 0, 0, 1), __builtin_shufflevector(s, s, 1, 1, 2, 2),
+                __builtin_shufflevector(s, s, 2, 3, 3, 3)};
     }
     static V3 zero() { return V3{Value{}, Value{}, Value{}}; }
     static SpreadMask none() { return SpreadMask{Mask{}, Mask{}, Mask{}}; }
@@ -108,11 +107,10 @@ struct FourLanes {
     /// Each particle's x x + y y + z z, in that order, as one-particle norm2.
     static Value norm2(const V3& v)
     {
-        using Index = std::int64_t __attribute__((vector_size(32)));
         const V3 q{v.a * v.a, v.b * v.b, v.c * v.c};
-        const Value x = __builtin_shuffle(__builtin_shuffle(q.a, q.b, Index{0, 3, 6, 0}), q.c, Index{0, 1, 2, 5});
-        const Value y = __builtin_shuffle(__builtin_shuffle(q.a, q.b, Index{1, 4, 7, 0}), q.c, Index{0, 1, 2, 6});
-        const Value z = __builtin_shuffle(__builtin_shuffle(q.a, q.b, Index{2, 5, 0, 0}), q.c, Index{0, 1, 4, 7});
+        const Value x = __builtin_shufflevector(__builtin_shufflevector(q.a, q.b, 0, 3, 6, 0), q.c, 0, 1, 2, 5);
+        const Value y = __builtin_shufflevector(__builtin_shufflevector(q.a, q.b, 1, 4, 7, 0), q.c, 0, 1, 2, 6);
+        const Value z = __builtin_shufflevector(__builtin_shufflevector(q.a, q.b, 2, 5, 0, 0), q.c, 0, 1, 4, 7);
         return x + y + z;
     }
     static Mask less(const Value& x, const Value& y) { return x < y; }
