@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <cstdio>
 #include <exception>
 #include <functional>
 #include <iostream>
@@ -802,8 +803,12 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
                             : std::min(s.region.boxMax.x - s.region.boxMin.x, s.region.boxMax.y - s.region.boxMin.y);
     if (s.cellSize > span) throw ParamError("cell_size", "cells larger than the region's width");
     const double cells = (s.region.zMax - s.region.zMin) / s.cellSize * std::pow(span / s.cellSize, 2);
-    if (cells > 5e7)
-        throw ParamError("cell_size", "would give about " + std::to_string(long(cells)) + " cells (limit 5e7)");
+    if (cells > 5e7) {
+        // As a double: a cell far smaller than the region gives a count no integer holds.
+        char count[32];
+        std::snprintf(count, sizeof count, "%.3g", cells);
+        throw ParamError("cell_size", std::string("would give about ") + count + " cells (limit 5e7)");
+    }
     s.voids.scheme = parseVoidScheme(p.string("void_fraction"));
     s.voids.exactDeposit = p.string("deposit") == "exact";
     s.filterLengthGiven = p.given("filter_length");

@@ -321,7 +321,15 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     }
     const std::vector<double>& inverse = mInverseDiag;
 
-    auto& [conc, r, z, p, ap, rhs] = buffers<T>();
+    // Plain references, not a structured binding: the lambdas below capture them, which clang
+    // 14 (the fuzz preset's compiler) does not allow for bindings.
+    Buffers<T>& buffer = buffers<T>();
+    std::vector<T>& conc = buffer.conc;
+    std::vector<T>& r = buffer.r;
+    std::vector<T>& z = buffer.z;
+    std::vector<T>& p = buffer.p;
+    std::vector<T>& ap = buffer.ap;
+    std::vector<T>& rhs = buffer.rhs;
     for (auto* v : {&conc, &r, &z, &p, &ap, &rhs}) v->resize(n);
     T total{};
     for (std::size_t c = 0; c < n; ++c) {
