@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages pellet needs, skipping those already present.
-# Usage: scripts/install-deps.sh        (run as root, or with sudo available)
+# Usage: scripts/install-deps.sh [fuzz]   (run as root, or with sudo available; fuzz: also clang
+# and its runtime, for the fuzz preset)
 set -euo pipefail
 
 packages=(
@@ -10,6 +11,7 @@ packages=(
   libsundials-dev libopenvdb-dev libboost-dev libboost-iostreams-dev libcgal-dev
   python3-numpy python3-h5py python3-matplotlib
 )
+[ "${1:-}" = fuzz ] && packages+=(clang libclang-rt-14-dev)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -35,7 +35,8 @@ target_link_libraries(test_plugins PRIVATE hdf5::hdf5)
 target_compile_definitions(test_scenarios PRIVATE PELLET_BINARY="$<TARGET_FILE:pellet>")
 add_dependencies(test_scenarios pellet)
 
-# The scene loader's fuzzer (clang only; docs/fuzzing.md). Not built by default, not in CI.
+# The scene loader's fuzzer (clang only; docs/fuzzing.md). Not built by default; CI builds it
+# with scripts/fuzz.sh and runs it on the seed scenes.
 if(PELLET_FUZZ)
   add_executable(fuzz_scene fuzz/fuzz_scene.cpp)
   target_compile_options(fuzz_scene PRIVATE -fsanitize=fuzzer)

@@ -1,6 +1,6 @@
 // libFuzzer target for the scene loader: any bytes must give a scene or a SceneError /
 // SetupError, never a crash, a hang or undefined behaviour. Built with clang only
-// (-DPELLET_FUZZ=ON, see docs/fuzzing.md); not part of CI.
+// (-DPELLET_FUZZ=ON, see docs/fuzzing.md); CI runs it on the seed scenes (scripts/fuzz.sh).
 
 #include "session.hpp"
 
