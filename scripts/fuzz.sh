@@ -15,6 +15,10 @@ cp scenarios/cases/*.toml scenarios/cases/verification/*.toml tests/data/bad_sce
   tests/data/scenes/*.toml "$seeds"/
 export ASAN_OPTIONS=detect_leaks=0
 cd build/fuzz
-tests/fuzz_scene -artifact_prefix=./ seeds/*.toml 2>&1 | tail -n 3
+log=$(tests/fuzz_scene -artifact_prefix=./ seeds/*.toml 2>&1) || {
+  echo "$log" | tail -n 20
+  exit 1
+}
+echo "fuzz: $(grep -c '^Executed' <<<"$log") seed scenes ran clean under the sanitizers"
 [ "$seconds" -gt 0 ] || exit 0
 tests/fuzz_scene -artifact_prefix=./ -max_total_time="$seconds" -max_len=8192 -timeout=10 corpus seeds
