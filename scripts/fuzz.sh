@@ -2,7 +2,8 @@
 # The scene loader's fuzzer (docs/fuzzing.md): installs clang if missing, builds the fuzz preset,
 # runs fuzz_scene once on every seed scene and then, for SECONDS > 0, fuzzes that long.
 # Usage: scripts/fuzz.sh [SECONDS]   (default 0: the seeds only, as CI runs it)
-# A finding is written as build/fuzz/crash-* (or timeout-*, leak-*) and the script fails.
+# A seed that fails is named in the report; a finding of the fuzzing is written as
+# build/fuzz/crash-* (or timeout-*, leak-*). Either way the script fails.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds=${1:-0}

@@ -168,10 +168,9 @@ template <bool Implicit> struct Columns {
 /// linear force K (u - v) (if enabled) taken at the new velocity:
 /// v' = (v + h F/m + h (K/m) u) / (1 + h K/m); its impulse h K (u - v') is recorded. A fixed
 /// particle keeps its velocity and spin but still records the impulse (a frozen bed's drag).
-/// Leaves the new velocities in v.
+/// Returns the new velocities.
 template <class L, bool Implicit>
-inline void kick(const Columns<Implicit>& c, std::size_t i, double h, const typename L::SpreadMask& fixed,
-                 typename L::V3& v)
+inline typename L::V3 kick(const Columns<Implicit>& c, std::size_t i, double h, const typename L::SpreadMask& fixed)
 {
     using V3 = typename L::V3;
     const typename L::Value invMass = L::load(c.invMass + i);
@@ -184,12 +183,13 @@ inline void kick(const Columns<Implicit>& c, std::size_t i, double h, const type
     } else {
         kicked = v0 + L::spread(h * invMass) * L::load(c.force + i);
     }
-    v = L::select(fixed, v0, kicked);
+    const V3 v = L::select(fixed, v0, kicked);
     L::store(c.velocity + i, v);
     L::store(c.omega + i, L::select(fixed, w0, w0 + L::spread(h * L::load(c.invInertia + i)) * L::load(c.torque + i)));
     if constexpr (Implicit)
         L::store(c.impulse + i,
                  L::load(c.impulse + i) + L::spread(h * L::load(c.coefficient + i)) * (L::load(c.target + i) - v));
+    return v;
 }
 
 /// The first half kick and the drift of the L::kWidth particles from i; the forces and torques
@@ -201,8 +201,7 @@ inline void firstHalf(const Columns<Implicit>& c, const Vec3* ref, std::size_t i
 {
     const typename L::Mask fixed = L::fixed(c.flags + i);
     const typename L::SpreadMask fixedSpread = L::spread(fixed);
-    typename L::V3 v;
-    kick<L, Implicit>(c, i, h, fixedSpread, v);
+    const typename L::V3 v = kick<L, Implicit>(c, i, h, fixedSpread);
     L::store(c.force + i, L::zero());
     L::store(c.torque + i, L::zero());
     const typename L::V3 x0 = L::load(c.position + i);
@@ -218,8 +217,7 @@ inline void firstHalf(const Columns<Implicit>& c, const Vec3* ref, std::size_t i
 template <class L, bool Implicit>
 inline void secondHalf(const Columns<Implicit>& c, std::size_t i, double h, typename L::Value& probe)
 {
-    typename L::V3 v;
-    kick<L, Implicit>(c, i, h, L::spread(L::fixed(c.flags + i)), v);
+    const typename L::V3 v = kick<L, Implicit>(c, i, h, L::spread(L::fixed(c.flags + i)));
     probe = probe + L::probe(L::none(), v + L::load(c.omega + i) + L::load(c.position + i));
 }
 
