@@ -405,45 +405,52 @@ namespace {
 constexpr std::size_t kPrefetchAhead = 8;
 constexpr std::size_t kPrefetchMinParticles = 8192;
 
-/// The raw inputs of a batch of particle pairs, from which their contact geometry is computed
-/// in SIMD lanes (the square root and the divisions of each pair were half of its scalar cost),
-/// and the outputs the law's lanes leave for the scatter onto particles and pairs.
+/// A batch of particle pairs as indices and separations: the law's SIMD loop reads the
+/// members' radii, masses, velocities and spins straight from the store's columns (gathered
+/// into vector registers), computes the geometry (the square root and the divisions of each
+/// pair were half of its scalar cost), and leaves the overlap and both torques for the scatter
+/// onto particles and pairs.
 template <RollingLaw R> struct PairLanes {
     static constexpr int kWidth = ContactBatch<R>::kWidth;
-    std::uint32_t pair[kWidth]{}, first[kWidth]{};
-    double dx[kWidth]{}, dy[kWidth]{}, dz[kWidth]{}, ri[kWidth]{}, rj[kWidth]{}, mi[kWidth]{}, mj[kWidth]{};
-    double dvx[kWidth]{}, dvy[kWidth]{}, dvz[kWidth]{};
-    double wix[kWidth]{}, wiy[kWidth]{}, wiz[kWidth]{}, wjx[kWidth]{}, wjy[kWidth]{}, wjz[kWidth]{};
+    std::uint32_t pair[kWidth]{}, first[kWidth]{}, second[kWidth]{};
+    double dx[kWidth]{}, dy[kWidth]{}, dz[kWidth]{};
+    const double* radius = nullptr;
+    const double* mass = nullptr;
+    const Vec3* velocity = nullptr;
+    const Vec3* omega = nullptr;
     // Outputs: the overlap and the torques on the first and on the second member.
     double overlap[kWidth]{};
     double tix[kWidth]{}, tiy[kWidth]{}, tiz[kWidth]{}, tjx[kWidth]{}, tjy[kWidth]{}, tjz[kWidth]{};
 
-    void set(int k, std::uint32_t p, std::uint32_t i, const Vec3& d, const ParticleStore& P, std::uint32_t j)
+    explicit PairLanes(const ParticleStore& P)
+        : radius(P.radius.data()), mass(P.mass.data()), velocity(P.velocity.data()), omega(P.omega.data())
     {
-        pair[k] = p, first[k] = i;
-        dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
-        ri[k] = P.radius[i], rj[k] = P.radius[j], mi[k] = P.mass[i], mj[k] = P.mass[j];
-        const Vec3 dv = P.velocity[i] - P.velocity[j], wi = P.omega[i], wj = P.omega[j];
-        dvx[k] = dv.x, dvy[k] = dv.y, dvz[k] = dv.z;
-        wix[k] = wi.x, wiy[k] = wi.y, wiz[k] = wi.z, wjx[k] = wj.x, wjy[k] = wj.y, wjz[k] = wj.z;
     }
-    bool passesThrough(int k) const { return overlap[k] > std::min(ri[k], rj[k]); }
+    void set(int k, std::uint32_t p, std::uint32_t i, std::uint32_t j, const Vec3& d)
+    {
+        pair[k] = p, first[k] = i, second[k] = j;
+        dx[k] = d.x, dy[k] = d.y, dz[k] = d.z;
+    }
+    bool passesThrough(int k) const { return overlap[k] > std::min(radius[first[k]], radius[second[k]]); }
     Vec3 torqueFirst(int k) const { return {tix[k], tiy[k], tiz[k]}; }
     Vec3 torqueSecond(int k) const { return {tjx[k], tjy[k], tjz[k]}; }
 
     /// Branch lengths to the centre of the contact area: they add up to the distance, which
     /// keeps the angular momentum exact.
-    double armFirst(int k, double delta) const { return ri[k] - 0.5 * delta; }
-    double armSecond(int k, double delta) const { return rj[k] - 0.5 * delta; }
+    static double arm(double r, double delta) { return r - 0.5 * delta; }
 
     ContactGeometry geometry(int k) const
     {
-        const Vec3 d{dx[k], dy[k], dz[k]}, wi{wix[k], wiy[k], wiz[k]}, wj{wjx[k], wjy[k], wjz[k]};
-        const double rsum = ri[k] + rj[k];
+        const std::uint32_t i = first[k], j = second[k];
+        const double ri = radius[i], rj = radius[j], mi = mass[i], mj = mass[j];
+        const Vec3 d{dx[k], dy[k], dz[k]};
+        const Vec3 wi{omega[i].x, omega[i].y, omega[i].z}, wj{omega[j].x, omega[j].y, omega[j].z};
+        const Vec3 dv{velocity[i].x - velocity[j].x, velocity[i].y - velocity[j].y, velocity[i].z - velocity[j].z};
+        const double rsum = ri + rj;
         const double dist = std::sqrt(norm2(d));
         const Vec3 n = d * (1.0 / dist);
         const double delta = rsum - dist;
-        const Vec3 vRel = Vec3{dvx[k], dvy[k], dvz[k]} - cross(armFirst(k, delta) * wi + armSecond(k, delta) * wj, n);
+        const Vec3 vRel = dv - cross(arm(ri, delta) * wi + arm(rj, delta) * wj, n);
         const Vec3 omegaRel = wi - wj;
         // Field by field: a copy of a whole Vec3 member stays a block copy that stops the
         // vectoriser.
@@ -452,10 +459,10 @@ template <RollingLaw R> struct PairLanes {
         g.normal.x = n.x, g.normal.y = n.y, g.normal.z = n.z;
         g.vRel.x = vRel.x, g.vRel.y = vRel.y, g.vRel.z = vRel.z;
         g.omegaRel.x = omegaRel.x, g.omegaRel.y = omegaRel.y, g.omegaRel.z = omegaRel.z;
-        g.rEff = ri[k] * rj[k] / rsum;
-        g.mEff = mi[k] * mj[k] / (mi[k] + mj[k]);
+        g.rEff = ri * rj / rsum;
+        g.mEff = mi * mj / (mi + mj);
         if constexpr (R != RollingLaw::None) {
-            const double ii = 1.4 * mi[k] * ri[k] * ri[k], ij = 1.4 * mj[k] * rj[k] * rj[k];
+            const double ii = 1.4 * mi * ri * ri, ij = 1.4 * mj * rj * rj;
             g.rollInertia = ii * ij / (ii + ij);
         }
         return g;
@@ -463,8 +470,8 @@ template <RollingLaw R> struct PairLanes {
     void store(int k, const ContactGeometry& g, const ContactForce& f)
     {
         const Vec3 nxf = cross(g.normal, f.force);
-        const Vec3 ti = -armFirst(k, g.overlap) * nxf + f.rollingTorque;
-        const Vec3 tj = -armSecond(k, g.overlap) * nxf - f.rollingTorque;
+        const Vec3 ti = -arm(radius[first[k]], g.overlap) * nxf + f.rollingTorque;
+        const Vec3 tj = -arm(radius[second[k]], g.overlap) * nxf - f.rollingTorque;
         overlap[k] = g.overlap;
         tix[k] = ti.x, tiy[k] = ti.y, tiz[k] = ti.z, tjx[k] = tj.x, tjy[k] = tj.y, tjz[k] = tj.z;
     }
@@ -482,13 +489,14 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
     const bool wraps = periodic.any(), prefetch = P.size() >= kPrefetchMinParticles;
     const std::size_t pairCount = L.pairCount();
     forEachRange(P.size(), [&, wraps, prefetch, pairCount, common](const IndexRange& range) {
-        // Scratch kept per thread: 4 kB of lanes, not cleared at every call of a small scene.
+        // The law's lanes kept per thread (3 kB, not cleared at every call of a small scene); the
+        // pairs' lanes are small and point to the columns of this call.
         thread_local ContactBatch<R> batch;
-        thread_local PairLanes<R> lanes;
+        PairLanes<R> lanes(P);
         batch.count = 0;
         if (common) batch.setCoefficients(*common); // one pair of materials: lanes filled once
         auto flush = [&] {
-            PairLanes<R>& in = lanes; // the thread's lanes, looked up once
+            PairLanes<R>& in = lanes;
             batch.template evaluate<N, D>(model, dt, in);
             for (int k = 0; k < batch.count; ++k) {
                 const std::uint32_t p = in.pair[k], i = in.first[k];
@@ -540,7 +548,7 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
                 continue;
             }
             const int k = common ? batch.add(L.history[p]) : batch.add(coeff(material[i], material[j]), L.history[p]);
-            lanes.set(k, p, i, d, P, j);
+            lanes.set(k, p, i, j, d);
             if (batch.full()) flush();
         }
         if (batch.count > 0) flush();
@@ -549,46 +557,55 @@ void pairKernel(ParticleStore& P, PairList& L, const CoefficientTable& coeff, co
 
 inline void assign(Vec3& to, const Vec3& from) { to.x = from.x, to.y = from.y, to.z = from.z; }
 
-/// A batch of one wall's contacts: the particles' raw inputs, from which the geometry and the
-/// torque are computed in the law's SIMD lanes (ContactBatch::evaluate).
+/// A batch of one wall's contacts: the particles' indices and the wall's overlaps and normals;
+/// the law's SIMD loop reads the particles' radii, masses, velocities and spins from the
+/// store's columns, as PairLanes, and computes the geometry and the torque
+/// (ContactBatch::evaluate).
 template <RollingLaw R> struct WallLanes {
     static constexpr int kWidth = ContactBatch<R>::kWidth;
     std::uint32_t particle[kWidth]{};
-    double overlap[kWidth]{}, nx[kWidth]{}, ny[kWidth]{}, nz[kWidth]{}, radius[kWidth]{}, mass[kWidth]{};
-    double vx[kWidth]{}, vy[kWidth]{}, vz[kWidth]{}, wx[kWidth]{}, wy[kWidth]{}, wz[kWidth]{};
+    double overlap[kWidth]{}, nx[kWidth]{}, ny[kWidth]{}, nz[kWidth]{};
+    const double* radius = nullptr;
+    const double* mass = nullptr;
+    const Vec3* velocity = nullptr;
+    const Vec3* omega = nullptr;
     double tx[kWidth]{}, ty[kWidth]{}, tz[kWidth]{}; ///< output: the torque on the particle
     Vec3 wallVelocity;
 
-    void set(int k, std::uint32_t i, double delta, const Vec3& n, const ParticleStore& P)
+    WallLanes(const ParticleStore& P, const Vec3& wallV)
+        : radius(P.radius.data()), mass(P.mass.data()), velocity(P.velocity.data()), omega(P.omega.data()),
+          wallVelocity(wallV)
+    {
+    }
+    void set(int k, std::uint32_t i, double delta, const Vec3& n)
     {
         particle[k] = i;
-        overlap[k] = delta, nx[k] = n.x, ny[k] = n.y, nz[k] = n.z, radius[k] = P.radius[i], mass[k] = P.mass[i];
-        const Vec3 v = P.velocity[i], w = P.omega[i];
-        vx[k] = v.x, vy[k] = v.y, vz[k] = v.z, wx[k] = w.x, wy[k] = w.y, wz[k] = w.z;
+        overlap[k] = delta, nx[k] = n.x, ny[k] = n.y, nz[k] = n.z;
     }
     Vec3 normal(int k) const { return {nx[k], ny[k], nz[k]}; }
     Vec3 torque(int k) const { return {tx[k], ty[k], tz[k]}; }
 
     ContactGeometry geometry(int k) const
     {
-        const Vec3 n{nx[k], ny[k], nz[k]}, w{wx[k], wy[k], wz[k]};
-        const double a = radius[k];
-        const Vec3 vRel = Vec3{vx[k], vy[k], vz[k]} - wallVelocity - cross(a * w, n);
+        const std::uint32_t i = particle[k];
+        const Vec3 n{nx[k], ny[k], nz[k]}, w{omega[i].x, omega[i].y, omega[i].z};
+        const double a = radius[i], m = mass[i];
+        const Vec3 vRel = Vec3{velocity[i].x, velocity[i].y, velocity[i].z} - wallVelocity - cross(a * w, n);
         ContactGeometry g; // field by field, as PairLanes::geometry
         g.overlap = overlap[k];
         g.normal.x = n.x, g.normal.y = n.y, g.normal.z = n.z;
         g.vRel.x = vRel.x, g.vRel.y = vRel.y, g.vRel.z = vRel.z;
         g.omegaRel.x = w.x, g.omegaRel.y = w.y, g.omegaRel.z = w.z;
         g.rEff = a;
-        g.mEff = mass[k];
-        g.rollInertia = 1.4 * mass[k] * a * a;
+        g.mEff = m;
+        g.rollInertia = 1.4 * m * a * a;
         return g;
     }
     void store(int k, const ContactGeometry& g, const ContactForce& f)
     {
         // Lever arm r, as LIGGGHTS and the rigid-body theory of the oblique-impact benchmarks
         // (angular momentum is not conserved at a wall anyway).
-        const Vec3 t = -radius[k] * cross(g.normal, f.force) + f.rollingTorque;
+        const Vec3 t = -radius[particle[k]] * cross(g.normal, f.force) + f.rollingTorque;
         tx[k] = t.x, ty[k] = t.y, tz[k] = t.z;
     }
 };
@@ -607,14 +624,13 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
     return deterministicReduce(
         count, WallLoad{},
         [&, listed, commonCoefficients](const IndexRange& range, WallLoad l) {
-            // Scratch kept per thread, as the pair kernel's.
+            // Lanes as the pair kernel's.
             thread_local ContactBatch<R> batch;
-            thread_local WallLanes<R> lanes;
+            WallLanes<R> lanes(P, wall.velocity());
             batch.count = 0;
-            lanes.wallVelocity = wall.velocity();
             if (commonCoefficients) batch.setCoefficients(*commonCoefficients);
             auto flush = [&] {
-                WallLanes<R>& in = lanes; // the thread's lanes, looked up once
+                WallLanes<R>& in = lanes;
                 batch.template evaluate<N, D>(model, dt, in);
                 WallLoad sum = l; // in registers over the batch, not through the capture
                 for (int k = 0; k < batch.count; ++k) {
@@ -659,7 +675,7 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
                 if (delta > radius[i]) passedThrough.store(true, std::memory_order_relaxed);
                 const int lane = commonCoefficients ? batch.add(c.history[i])
                                                     : batch.add(coeff(material[i], wallMaterial), c.history[i]);
-                lanes.set(lane, std::uint32_t(i), delta, n, P);
+                lanes.set(lane, std::uint32_t(i), delta, n);
                 if (batch.full()) flush();
             }
             if (batch.count > 0) flush();
