@@ -2,8 +2,9 @@
 /// @file contact_batch.hpp
 /// A batch of contacts for one evaluation of the law in SIMD lanes. The kernels find touching
 /// contacts one by one, store each contact's coefficients and history as a lane of columns here
-/// and its raw inputs in lanes of their own, and evaluate a full batch at once: the geometry,
-/// the law's chain of square roots and divisions and the torques then run at the vector units'
+/// and its indices (with what the scan computed) in lanes of their own, and evaluate a full
+/// batch at once, reading the particles' columns by those indices: the geometry, the law's
+/// chain of square roots and divisions and the torques then run at the vector units'
 /// throughput instead of one contact's latency at a time (docs/ARCHITECTURE.md, "Contact
 /// kernels"). Every evaluation covers all kWidth lanes, the unused ones holding an earlier
 /// contact's inputs, so that each contact goes through the same instructions whatever its lane
@@ -29,7 +30,7 @@ template <RollingLaw R> struct ContactBatch {
     bool full() const { return count == kWidth; }
 
     /// Stores a contact's coefficients and history in the next lane and returns the lane; its
-    /// raw inputs are the caller's lanes' to store.
+    /// indices are the caller's lanes' to store.
     int add(const PairCoefficients& c, const ContactHistory& h)
     {
         setCoefficients(count, c);
@@ -63,9 +64,9 @@ template <RollingLaw R> struct ContactBatch {
 
     /// Evaluates the law in every lane, on the geometry in.geometry(k), and hands each lane's
     /// geometry and force to in.store(k, g, f) in the same loop (the torques, with the rolling
-    /// torque): lanes that derive the geometry from raw inputs keep it in vector registers
-    /// instead of storing it and reading it back. Forces, F_n and histories are stored in the
-    /// batch's lanes. Never inlined: inlined into a kernel that holds its lanes thread_local,
+    /// torque): lanes that derive the geometry from the particles' columns keep it in vector
+    /// registers instead of storing it and reading it back. Forces, F_n and histories are
+    /// stored in the batch's lanes. Never inlined: inlined into a kernel that holds its lanes thread_local,
     /// the loop no longer vectorised.
     template <NormalLaw N, NormalDamping D, class Lanes>
     [[gnu::noinline]] void evaluate(const ContactModel& model, double dt, Lanes& in)
