@@ -420,8 +420,9 @@ double hertzEnergy(const World& w)
                 u += 8.0 / 15.0 * eStar * std::sqrt(rEff) * std::pow(L.overlap[p], 2.5);
             }
     for (const auto& c : w.wallContacts())
-        for (std::size_t i = 0; i < c.overlap.size(); ++i)
-            if (c.overlap[i] > 0.0) u += 8.0 / 15.0 * eStar * std::sqrt(P.radius[i]) * std::pow(c.overlap[i], 2.5);
+        for (std::size_t s = 0; s < c.size(); ++s)
+            if (c.overlap[s] > 0.0)
+                u += 8.0 / 15.0 * eStar * std::sqrt(P.radius[c.particle[s]]) * std::pow(c.overlap[s], 2.5);
     return u;
 }
 

@@ -61,22 +61,22 @@ const char* Profile::phaseName(int p)
     return names[p];
 }
 
-void WallContactColumn::resize(std::size_t n)
-{
-    history.resize(n);
-    force.resize(n);
-    overlap.resize(n);
-    normalForce.resize(n);
-    normal.resize(n);
-}
-
 void WallContactColumn::permute(std::span<const std::uint32_t> newToOld)
 {
-    permuteColumn(history, newToOld);
-    permuteColumn(force, newToOld);
-    permuteColumn(overlap, newToOld);
-    permuteColumn(normalForce, newToOld);
-    permuteColumn(normal, newToOld);
+    std::vector<std::uint32_t> newOf(newToOld.size());
+    for (std::size_t k = 0; k < newToOld.size(); ++k) newOf[newToOld[k]] = std::uint32_t(k);
+    // The slots in the particles' new order: slot order[s] becomes slot s.
+    std::vector<std::uint32_t> order(particle.size());
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(),
+              [&](std::uint32_t a, std::uint32_t b) { return newOf[particle[a]] < newOf[particle[b]]; });
+    for (auto& i : particle) i = newOf[i];
+    permuteColumn(particle, order);
+    permuteColumn(history, order);
+    permuteColumn(force, order);
+    permuteColumn(overlap, order);
+    permuteColumn(normalForce, order);
+    permuteColumn(normal, order);
 }
 
 struct World::Kernels {
@@ -93,8 +93,7 @@ World::~World() = default;
 void World::prepareContactTables()
 {
     mKernels->coeff = CoefficientTable(materials, contactModel);
-    mWallContacts.resize(walls.size());
-    for (auto& c : mWallContacts) c.resize(particles.size());
+    mWallContacts.assign(walls.size(), {});
     mWallLoads.assign(walls.size(), {});
 }
 
@@ -111,18 +110,25 @@ void World::initialize()
 void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const std::vector<SavedContact>& saved,
                                      std::uint64_t neighborBuilds)
 {
-    // Wall histories were restored by the caller into wallContactHistory(); keep them.
-    std::vector<std::vector<ContactHistory>> wallHistory;
-    for (auto& c : mWallContacts) wallHistory.push_back(c.history);
     prepareContactTables();
-    for (std::size_t w = 0; w < wallHistory.size() && w < mWallContacts.size(); ++w) {
-        if (wallHistory[w].size() != particles.size()) continue;
+    // Wall histories were restored by the caller into wallContactHistory(): the contacts that
+    // were touching (evaluated: a stiffness) get slots, marked touching so that the list build
+    // keeps them and they are cleared when they open.
+    for (std::size_t w = 0; w < mRestoredWallHistory.size() && w < mWallContacts.size(); ++w) {
+        const auto& restored = mRestoredWallHistory[w];
+        if (restored.size() != particles.size()) continue;
         auto& c = mWallContacts[w];
-        c.history = std::move(wallHistory[w]);
-        // Mark the contacts that were touching (evaluated: a stiffness), so they are cleared when they open.
-        for (std::size_t i = 0; i < c.history.size(); ++i)
-            if (c.history[i].stiffness > 0.0) c.overlap[i] = std::numeric_limits<double>::min();
+        for (std::uint32_t i = 0; i < restored.size(); ++i) {
+            if (!(restored[i].stiffness > 0.0)) continue;
+            c.particle.push_back(i);
+            c.history.push_back(restored[i]);
+            c.force.push_back({});
+            c.overlap.push_back(std::numeric_limits<double>::min());
+            c.normalForce.push_back(0.0);
+            c.normal.push_back({});
+        }
     }
+    mRestoredWallHistory.clear();
     mPairs.referencePosition = std::move(referencePositions);
     buildPairList();
     restoreHistory(saved);
@@ -131,9 +137,9 @@ void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const
 
 std::vector<ContactHistory>& World::wallContactHistory(std::size_t wall)
 {
-    if (mWallContacts.size() != walls.size()) mWallContacts.resize(walls.size());
-    mWallContacts[wall].resize(particles.size());
-    return mWallContacts[wall].history;
+    if (mRestoredWallHistory.size() != walls.size()) mRestoredWallHistory.resize(walls.size());
+    mRestoredWallHistory[wall].resize(particles.size());
+    return mRestoredWallHistory[wall];
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -360,9 +366,8 @@ void World::buildPairList()
 
     for (std::size_t w = 0; w < walls.size(); ++w) {
         auto& c = mWallContacts[w];
-        c.candidates.clear();
-        for (std::uint32_t i = 0; i < n; ++i)
-            if (walls[w]->near(x[i], r[i] + skin)) c.candidates.push_back(i);
+        c.reslot(n, [&](std::uint32_t i) { return walls[w]->near(x[i], r[i] + skin); });
+        c.everyParticle = false;
         c.displacementAtBuild = walls[w]->displacement();
     }
 
@@ -563,7 +568,7 @@ inline void assign(Vec3& to, const Vec3& from) { to.x = from.x, to.y = from.y, t
 /// (ContactBatch::evaluate).
 template <RollingLaw R> struct WallLanes {
     static constexpr int kWidth = ContactBatch<R>::kWidth;
-    std::uint32_t particle[kWidth]{};
+    std::uint32_t particle[kWidth]{}, slot[kWidth]{};
     double overlap[kWidth]{}, nx[kWidth]{}, ny[kWidth]{}, nz[kWidth]{};
     const double* radius = nullptr;
     const double* mass = nullptr;
@@ -577,9 +582,9 @@ template <RollingLaw R> struct WallLanes {
           wallVelocity(wallV)
     {
     }
-    void set(int k, std::uint32_t i, double delta, const Vec3& n)
+    void set(int k, std::uint32_t s, std::uint32_t i, double delta, const Vec3& n)
     {
-        particle[k] = i;
+        slot[k] = s, particle[k] = i;
         overlap[k] = delta, nx[k] = n.x, ny[k] = n.y, nz[k] = n.z;
     }
     Vec3 normal(int k) const { return {nx[k], ny[k], nz[k]}; }
@@ -610,20 +615,23 @@ template <RollingLaw R> struct WallLanes {
     }
 };
 
-/// One wall's contacts over its candidates (every particle if the wall moved since the list was
-/// built). Templated on the wall's final type, so that its geometry is inlined into the loop.
+/// One wall's contacts over its slots, which become every particle once the wall has moved since
+/// the list was built. Templated on the wall's final type, so that its geometry is inlined into
+/// the loop.
 template <NormalLaw N, NormalDamping D, RollingLaw R, class W>
 WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, const CoefficientTable& coeff,
                       const std::optional<std::uint16_t>& common, const ContactModel& model, double dt,
                       std::atomic<bool>& passedThrough)
 {
-    const bool listed = wall.displacement() == c.displacementAtBuild;
-    const std::size_t count = listed ? c.candidates.size() : P.size();
+    if (!c.everyParticle && wall.displacement() != c.displacementAtBuild) {
+        c.reslot(P.size(), [](std::uint32_t) { return true; });
+        c.everyParticle = true;
+    }
     const std::uint16_t wallMaterial = wall.material();
     const PairCoefficients* commonCoefficients = common ? &coeff(*common, wallMaterial) : nullptr;
     return deterministicReduce(
-        count, WallLoad{},
-        [&, listed, commonCoefficients](const IndexRange& range, WallLoad l) {
+        c.size(), WallLoad{},
+        [&, commonCoefficients](const IndexRange& range, WallLoad l) {
             // Lanes as the pair kernel's.
             thread_local ContactBatch<R> batch;
             WallLanes<R> lanes(P, wall.velocity());
@@ -634,17 +642,17 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
                 batch.template evaluate<N, D>(model, dt, in);
                 WallLoad sum = l; // in registers over the batch, not through the capture
                 for (int k = 0; k < batch.count; ++k) {
-                    const std::uint32_t i = in.particle[k];
+                    const std::uint32_t i = in.particle[k], s = in.slot[k];
                     const Vec3 f = batch.force(k), n = in.normal(k);
                     P.force[i] += f;
                     P.torque[i] += in.torque(k);
                     // Field by field: a whole Vec3 copied from lanes was built on the stack and
                     // read back wider than it was written (a stalled store forwarding).
-                    assign(c.force[i], f);
-                    c.overlap[i] = in.overlap[k];
-                    c.normalForce[i] = batch.fn[k];
-                    assign(c.normal[i], n);
-                    c.history[i] = batch.history(k);
+                    assign(c.force[s], f);
+                    c.overlap[s] = in.overlap[k];
+                    c.normalForce[s] = batch.fn[k];
+                    assign(c.normal[s], n);
+                    c.history[s] = batch.history(k);
                     const Vec3 fnVec = batch.fn[k] * n;
                     sum.normal -= fnVec;
                     sum.tangential -= f - fnVec;
@@ -658,24 +666,24 @@ WallLoad wallContacts(ParticleStore& P, const W& wall, WallContactColumn& c, con
             const Vec3* const x = P.position.data();
             const double* const radius = P.radius.data();
             const std::uint16_t* const material = P.material.data();
-            const std::uint32_t* const candidate = c.candidates.data();
+            const std::uint32_t* const particle = c.particle.data();
             double* const overlap = c.overlap.data();
-            for (std::size_t k = range.begin(); k != range.end(); ++k) {
-                const std::size_t i = listed ? candidate[k] : k;
+            for (std::size_t s = range.begin(); s != range.end(); ++s) {
+                const std::uint32_t i = particle[s];
                 double delta;
                 Vec3 n;
                 if (!wall.touch(x[i], radius[i], delta, n)) {
-                    if (overlap[i] != 0.0) { // the contact just opened
-                        c.history[i] = {};
-                        c.force[i] = {};
-                        overlap[i] = c.normalForce[i] = 0.0;
+                    if (overlap[s] != 0.0) { // the contact just opened
+                        c.history[s] = {};
+                        c.force[s] = {};
+                        overlap[s] = c.normalForce[s] = 0.0;
                     }
                     continue;
                 }
                 if (delta > radius[i]) passedThrough.store(true, std::memory_order_relaxed);
-                const int lane = commonCoefficients ? batch.add(c.history[i])
-                                                    : batch.add(coeff(material[i], wallMaterial), c.history[i]);
-                lanes.set(lane, std::uint32_t(i), delta, n);
+                const int lane = commonCoefficients ? batch.add(c.history[s])
+                                                    : batch.add(coeff(material[i], wallMaterial), c.history[s]);
+                lanes.set(lane, std::uint32_t(s), i, delta, n);
                 if (batch.full()) flush();
             }
             if (batch.count > 0) flush();
@@ -941,7 +949,6 @@ std::size_t World::touchingPairs() const
 double World::maxOverlapRatio() const
 {
     double worst = 0.0;
-    const std::size_t n = particles.size();
     for (std::size_t i = 0; i + 1 < mPairs.offset.size(); ++i)
         for (std::uint32_t p = mPairs.offset[i]; p < mPairs.offset[i + 1]; ++p)
             if (mPairs.overlap[p] > 0.0) {
@@ -949,8 +956,8 @@ double World::maxOverlapRatio() const
                 worst = std::max(worst, mPairs.overlap[p] / dmin);
             }
     for (const auto& c : mWallContacts)
-        for (std::size_t i = 0; i < n && i < c.overlap.size(); ++i)
-            worst = std::max(worst, c.overlap[i] / (2.0 * particles.radius[i]));
+        for (std::size_t s = 0; s < c.size(); ++s)
+            worst = std::max(worst, c.overlap[s] / (2.0 * particles.radius[c.particle[s]]));
     return worst;
 }
 
@@ -995,12 +1002,13 @@ std::string World::diagnose() const
             }
         }
     for (std::size_t w = 0; w < mWallContacts.size(); ++w)
-        for (std::size_t i = 0; i < P.size() && i < mWallContacts[w].overlap.size(); ++i) {
-            const double ratio = mWallContacts[w].overlap[i] / (2.0 * P.radius[i]);
+        for (std::size_t slot = 0; slot < mWallContacts[w].size(); ++slot) {
+            const std::uint32_t i = mWallContacts[w].particle[slot];
+            const double ratio = mWallContacts[w].overlap[slot] / (2.0 * P.radius[i]);
             if (ratio > worst) {
                 worst = ratio;
                 std::ostringstream o;
-                o << "particle " << P.id[i] << " and wall " << w << " (overlap " << mWallContacts[w].overlap[i]
+                o << "particle " << P.id[i] << " and wall " << w << " (overlap " << mWallContacts[w].overlap[slot]
                   << " m, " << 100.0 * ratio << " % of its diameter)";
                 where = o.str();
             }

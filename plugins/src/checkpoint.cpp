@@ -107,13 +107,16 @@ void writeCheckpoint(const World& w, const std::filesystem::path& path)
         h5::write(c, "stiffness", stiffness);
         auto wg = h5::createGroup(f, "wall_contacts");
         for (std::size_t k = 0; k < w.wallContacts().size(); ++k) {
+            // One entry per particle (zero where it has no contact with the wall).
             const auto& col = w.wallContacts()[k];
-            std::vector<Vec3> wt(col.history.size()), wr(col.history.size());
-            std::vector<double> ws(col.history.size());
-            for (std::size_t i = 0; i < col.history.size(); ++i) {
-                wt[i] = col.history[i].tangential;
-                wr[i] = col.history[i].rolling;
-                ws[i] = col.history[i].stiffness;
+            const std::size_t n = w.particles.size();
+            std::vector<Vec3> wt(n), wr(n);
+            std::vector<double> ws(n, 0.0);
+            for (std::size_t slot = 0; slot < col.size(); ++slot) {
+                const std::uint32_t i = col.particle[slot];
+                wt[i] = col.history[slot].tangential;
+                wr[i] = col.history[slot].rolling;
+                ws[i] = col.history[slot].stiffness;
             }
             auto g = h5::createGroup(wg, std::to_string(k));
             h5::write(g, "tangential", wt);

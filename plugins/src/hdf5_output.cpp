@@ -235,14 +235,14 @@ private:
         f.clear(), n.clear(), fn.clear(), overlap.clear();
         for (std::size_t k = 0; k < w.wallContacts().size(); ++k) {
             const auto& c = w.wallContacts()[k];
-            for (std::size_t i = 0; i < P.size(); ++i) {
-                if (c.overlap[i] <= 0.0) continue;
-                id.push_back(P.id[i]);
+            for (std::size_t s = 0; s < c.size(); ++s) {
+                if (c.overlap[s] <= 0.0) continue;
+                id.push_back(P.id[c.particle[s]]);
                 wall.push_back(std::uint32_t(k));
-                f.push_back(c.force[i]);
-                n.push_back(c.normal[i]);
-                fn.push_back(c.normalForce[i]);
-                overlap.push_back(c.overlap[i]);
+                f.push_back(c.force[s]);
+                n.push_back(c.normal[s]);
+                fn.push_back(c.normalForce[s]);
+                overlap.push_back(c.overlap[s]);
             }
         }
         auto pw = h5::createGroup(g, "wall_contacts");

@@ -50,21 +50,49 @@ struct PairList {
     std::size_t pairCount() const { return partner.size(); }
 };
 
-/// Contacts of the particles with one wall: one entry per particle (most are empty).
+/// Contacts of the particles with one wall, one slot per candidate: the particles that may
+/// touch the wall before the next list build (within r + skin of it at the build, or touching
+/// it then), in ascending index order, or every particle once the wall has moved since the
+/// build. A slot's state carries over by particle when the slots change. Only the particles
+/// near a wall cost memory (a column per particle was 120 B a particle and wall).
 struct WallContactColumn {
+    std::vector<std::uint32_t> particle; ///< the particle of each slot, ascending
     std::vector<ContactHistory> history;
     std::vector<Vec3> force;         ///< on the particle [N]
     std::vector<double> overlap;     ///< <= 0 when not touching
     std::vector<double> normalForce; ///< signed F_n [N]
     std::vector<Vec3> normal;        ///< unit normal from the wall to the particle
-    /// Particles that may touch the wall before the next list build (within r + skin of it at the
-    /// build), and the wall's displacement then: a wall that has moved since is checked against all.
-    std::vector<std::uint32_t> candidates;
-    Vec3 displacementAtBuild;
+    Vec3 displacementAtBuild;        ///< the wall's displacement when the slots were chosen
+    bool everyParticle = false;      ///< a slot for each particle (the wall moved since the build)
 
-    void resize(std::size_t n);
+    std::size_t size() const { return particle.size(); }
+    /// New slots for the particles 0..n-1 that `wanted` selects and for those touching the
+    /// wall now (their state must not be lost); each keeps the state of its earlier slot.
+    template <class Wanted> void reslot(std::size_t n, Wanted&& wanted);
+    /// Follows a reordering of the particles (new index k was newToOld[k]).
     void permute(std::span<const std::uint32_t> newToOld);
 };
+
+template <class Wanted> void WallContactColumn::reslot(std::size_t n, Wanted&& wanted)
+{
+    constexpr std::uint32_t kNone = UINT32_MAX;
+    std::vector<std::uint32_t> slotOf(n, kNone);
+    for (std::size_t s = 0; s < particle.size(); ++s) slotOf[particle[s]] = std::uint32_t(s);
+    WallContactColumn next;
+    next.displacementAtBuild = displacementAtBuild;
+    for (std::uint32_t i = 0; i < n; ++i) {
+        const std::uint32_t s = slotOf[i];
+        const bool touching = s != kNone && overlap[s] != 0.0;
+        if (!touching && !wanted(i)) continue;
+        next.particle.push_back(i);
+        next.history.push_back(s != kNone ? history[s] : ContactHistory{});
+        next.force.push_back(s != kNone ? force[s] : Vec3{});
+        next.overlap.push_back(s != kNone ? overlap[s] : 0.0);
+        next.normalForce.push_back(s != kNone ? normalForce[s] : 0.0);
+        next.normal.push_back(s != kNone ? normal[s] : Vec3{});
+    }
+    *this = std::move(next);
+}
 
 /// The load one wall receives from the particles (the reaction to the forces it applies).
 struct WallLoad {

@@ -91,7 +91,8 @@ public:
     const std::vector<WallContactColumn>& wallContacts() const { return mWallContacts; }
     const std::vector<WallLoad>& wallLoads() const { return mWallLoads; }
     std::vector<SavedContact> savedContacts() const;
-    /// The tangential/rolling history of each particle with one wall (for checkpoint restore).
+    /// The tangential/rolling history of each particle with one wall, for a checkpoint's restore
+    /// to fill before initializeFromCheckpoint().
     std::vector<ContactHistory>& wallContactHistory(std::size_t wall);
 
     double kineticEnergy() const; ///< translational + rotational [J]
@@ -128,6 +129,7 @@ private:
 
     PairList mPairs;
     std::vector<WallContactColumn> mWallContacts;
+    std::vector<std::vector<ContactHistory>> mRestoredWallHistory; ///< per particle, until initializeFromCheckpoint
     std::vector<WallLoad> mWallLoads;
     struct Kernels;
     std::unique_ptr<Kernels> mKernels; // the contact coefficient table and dispatch
