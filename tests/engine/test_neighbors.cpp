@@ -3,6 +3,7 @@
 
 #include "support.hpp"
 
+#include "pellet/engine/walls.hpp"
 #include "pellet/engine/world.hpp"
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <algorithm>
 #include <random>
 #include <set>
+#include <tuple>
 
 using namespace pellet;
 
@@ -115,6 +117,42 @@ TEST(NeighborList, HistoryOfASlidingContactSurvivesForcedRebuilds)
     EXPECT_GT(buildsMany, 50u);
     EXPECT_LT(buildsFew, 3u);
     EXPECT_EQ(xFew, xMany); // bitwise: the history is carried, not restarted
+}
+
+TEST(NeighborList, HistoryOfASlidingWallContactSurvivesRebuildsAndReorders)
+{
+    // A sphere sliding along a plane wall keeps its tangential spring with the wall whether the
+    // list (and the wall's slots) is rebuilt often or rarely, while fast spheres above it cross
+    // cells, so that the Morton reorders move it to other indices: same trajectory, bitwise.
+    auto run = [](double skin) {
+        World w;
+        test::oneMaterial(w, 1e7, 0.3, 2500, 0.5, 0.3);
+        const double r = 1e-3;
+        for (int k = 0; k < 24; ++k) { // in no spatial order, moving in x and y at 10 m/s
+            const double x = 0.003 * double((k * 7) % 24), y = 0.003 * double(k % 5);
+            const Vec3 v = k % 2 ? Vec3{10.0, 0, 0} : Vec3{0, -10.0, 0};
+            w.particles.add({{x, y, 0.01}, v, {}, r, 2500, 0, kFlagNone});
+        }
+        const ParticleId slider = w.particles.add({{0.03, 0.01, r - 1e-5}, {0.05, 0, 0}, {}, r, 2500, 0, kFlagNone});
+        w.walls.push_back(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, std::uint16_t(0)));
+        w.settings.skin = skin;
+        w.settings.reorderInterval = 1;
+        w.settings.dt = 1e-6;
+        w.initialize();
+        std::uint32_t moved = 0, first = w.particles.indexById()[slider];
+        for (int k = 0; k < 400; ++k) {
+            w.advance();
+            moved += w.particles.indexById()[slider] != first;
+        }
+        return std::tuple{w.particles.position[w.particles.indexById()[slider]], w.profile.neighborBuilds, moved};
+    };
+    const auto [xFew, buildsFew, movedFew] = run(5e-4);
+    const auto [xMany, buildsMany, movedMany] = run(1e-7);
+    EXPECT_GT(buildsMany, 50u);
+    EXPECT_LT(buildsFew, buildsMany / 4);
+    EXPECT_GT(movedMany, 0u); // the slider changed index while touching the wall
+    EXPECT_NE(xMany.x, 0.03); // and slid
+    EXPECT_EQ(xFew, xMany);   // bitwise: the wall's history is carried, not restarted
 }
 
 // Periodic boundaries: the list is the brute-force minimum-image one in a box that repeats
