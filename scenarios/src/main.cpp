@@ -92,10 +92,13 @@ void printScales(std::ostream& o, const Scene& sc)
 
 double memoryEstimate(const World& w)
 {
-    // Per particle: the store (~200 B), wall columns (~100 B per wall), cells and lists;
-    // per pair (about 4 listed pairs per particle in a dense bed): ~180 B.
-    const double n = double(w.particles.size());
-    return n * (200.0 + 100.0 * double(w.walls.size()) + 4.0 * 180.0 + 16.0);
+    // Per particle: the store (~200 B), cells and lists; per pair (about 4 listed pairs per
+    // particle in a dense bed): ~180 B; per particle near a wall now: its wall slot (~130 B).
+    const auto& P = w.particles;
+    double slots = 0.0;
+    for (const auto& wall : w.walls)
+        for (std::size_t i = 0; i < P.size(); ++i) slots += wall->near(P.position[i], P.radius[i] + w.settings.skin);
+    return double(P.size()) * (200.0 + 4.0 * 180.0 + 16.0) + 130.0 * slots;
 }
 
 int check(const std::string& path)
