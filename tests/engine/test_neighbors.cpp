@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <set>
 #include <tuple>
@@ -139,10 +140,20 @@ TEST(NeighborList, HistoryOfASlidingWallContactSurvivesRebuildsAndReorders)
         w.settings.reorderInterval = 1;
         w.settings.dt = 1e-6;
         w.initialize();
-        std::uint32_t moved = 0, first = w.particles.indexById()[slider];
+        // Index changes of the slider while its contact with the wall is open before and after.
+        auto wallSlot = [&](std::uint32_t i) {
+            const WallContactColumn& c = w.wallContacts()[0];
+            for (std::size_t s = 0; s < c.size(); ++s)
+                if (c.particle[s] == i && c.overlap[s] > 0.0) return true;
+            return false;
+        };
+        std::uint32_t moved = 0, at = w.particles.indexById()[slider];
         for (int k = 0; k < 400; ++k) {
+            const bool before = wallSlot(at);
             w.advance();
-            moved += w.particles.indexById()[slider] != first;
+            const std::uint32_t now = w.particles.indexById()[slider];
+            moved += now != at && before && wallSlot(now);
+            at = now;
         }
         return std::tuple{w.particles.position[w.particles.indexById()[slider]], w.profile.neighborBuilds, moved};
     };
@@ -207,4 +218,25 @@ TEST(NeighborList, PeriodicCollisionThroughAFaceExchangesTheVelocities)
     EXPECT_NEAR(a.x + b.x, 0.0, 1e-15);
     EXPECT_NEAR(a.x, -v, 1e-3 * v); // the collision happened across x = L and reversed them
     EXPECT_NEAR(b.x, v, 1e-3 * v);
+}
+
+TEST(Walls, ACylinderTouchesOnlyWithAPositiveOverlap)
+{
+    // At the cylinder's reach (R - r from the axis) the squared distance can exceed reach^2 by
+    // an ulp while its square root rounds to reach: a "contact" of zero overlap then has no
+    // stiffness, keeps a tangential spring and is never cleared as opening (it happened in the
+    // reference bed: R = 12.7 mm, its 5.88 mm spheres). Spheres at the reach, moved sideways
+    // by fractions of sqrt(ulp(reach^2)), must touch with delta > 0 or not at all.
+    const double R = 0.0127, r = 2.94e-3, reach = R - r;
+    const CylinderWall wall({0, 0, 0}, {0, 0, 1}, R, 0);
+    const double step = 0.02 * std::sqrt(std::nextafter(reach * reach, 1.0) - reach * reach);
+    int touching = 0;
+    for (int m = 1; m <= 400; ++m) {
+        double delta = -1.0;
+        Vec3 n;
+        if (!wall.touch({reach, step * m, 0.01}, r, delta, n)) continue;
+        ++touching;
+        ASSERT_GT(delta, 0.0) << "sideways by " << m << " steps";
+    }
+    EXPECT_GT(touching, 0); // the scan does reach contacts
 }

@@ -79,7 +79,7 @@ public:
         const double rho = std::sqrt(rho2);
         delta = rho - reach;
         normal = rho > 0.0 ? radial * (-1.0 / rho) : Vec3{};
-        return true;
+        return delta > 0.0; // rho2 above reach^2 by an ulp can still give rho == reach
     }
     std::string describe() const override;
     bool near(const Vec3& x, double reach) const override
