@@ -65,18 +65,15 @@ void WallContactColumn::permute(std::span<const std::uint32_t> newToOld)
 {
     std::vector<std::uint32_t> newOf(newToOld.size());
     for (std::size_t k = 0; k < newToOld.size(); ++k) newOf[newToOld[k]] = std::uint32_t(k);
-    // The slots in the particles' new order: slot order[s] becomes slot s.
-    std::vector<std::uint32_t> order(particle.size());
-    std::iota(order.begin(), order.end(), 0u);
-    std::sort(order.begin(), order.end(),
-              [&](std::uint32_t a, std::uint32_t b) { return newOf[particle[a]] < newOf[particle[b]]; });
     for (auto& i : particle) i = newOf[i];
-    permuteColumn(particle, order);
-    permuteColumn(history, order);
-    permuteColumn(force, order);
-    permuteColumn(overlap, order);
-    permuteColumn(normalForce, order);
-    permuteColumn(normal, order);
+    std::vector<std::uint32_t> order(particle.size()); // the slots in the particles' new order
+    std::iota(order.begin(), order.end(), 0u);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return particle[a] < particle[b]; });
+    WallContactColumn next;
+    next.displacementAtBuild = displacementAtBuild;
+    next.everyParticle = everyParticle;
+    for (const std::uint32_t s : order) next.add(particle[s], history[s], overlap[s]);
+    *this = std::move(next);
 }
 
 struct World::Kernels {
@@ -117,16 +114,8 @@ void World::initializeFromCheckpoint(std::vector<Vec3> referencePositions, const
     for (std::size_t w = 0; w < mRestoredWallHistory.size() && w < mWallContacts.size(); ++w) {
         const auto& restored = mRestoredWallHistory[w];
         if (restored.size() != particles.size()) continue;
-        auto& c = mWallContacts[w];
-        for (std::uint32_t i = 0; i < restored.size(); ++i) {
-            if (!(restored[i].stiffness > 0.0)) continue;
-            c.particle.push_back(i);
-            c.history.push_back(restored[i]);
-            c.force.push_back({});
-            c.overlap.push_back(std::numeric_limits<double>::min());
-            c.normalForce.push_back(0.0);
-            c.normal.push_back({});
-        }
+        for (std::uint32_t i = 0; i < restored.size(); ++i)
+            if (restored[i].stiffness > 0.0) mWallContacts[w].add(i, restored[i], std::numeric_limits<double>::min());
     }
     mRestoredWallHistory.clear();
     mPairs.referencePosition = std::move(referencePositions);

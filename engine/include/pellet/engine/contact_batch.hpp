@@ -66,8 +66,8 @@ template <RollingLaw R> struct ContactBatch {
     /// geometry and force to in.store(k, g, f) in the same loop (the torques, with the rolling
     /// torque): lanes that derive the geometry from the particles' columns keep it in vector
     /// registers instead of storing it and reading it back. Forces, F_n and histories are
-    /// stored in the batch's lanes. Never inlined: inlined into a kernel that holds its lanes thread_local,
-    /// the loop no longer vectorised.
+    /// stored in the batch's lanes. Never inlined: inlined into a kernel that holds the batch
+    /// thread_local, the loop no longer vectorised.
     template <NormalLaw N, NormalDamping D, class Lanes>
     [[gnu::noinline]] void evaluate(const ContactModel& model, double dt, Lanes& in)
     {

@@ -66,8 +66,20 @@ struct WallContactColumn {
     bool everyParticle = false;      ///< a slot for each particle (the wall moved since the build)
 
     std::size_t size() const { return particle.size(); }
+    /// Appends a slot for particle i (above the last one's) with its history and the overlap of
+    /// its last evaluation; the force, normal force and normal are the next evaluation's to
+    /// fill, which comes before anything reads them.
+    void add(std::uint32_t i, const ContactHistory& h = {}, double lastOverlap = 0.0)
+    {
+        particle.push_back(i);
+        history.push_back(h);
+        force.push_back({});
+        overlap.push_back(lastOverlap);
+        normalForce.push_back(0.0);
+        normal.push_back({});
+    }
     /// New slots for the particles 0..n-1 that `wanted` selects and for those touching the
-    /// wall now (their state must not be lost); each keeps the state of its earlier slot.
+    /// wall now, whose state carries over (an open contact's state is zero).
     template <class Wanted> void reslot(std::size_t n, Wanted&& wanted);
     /// Follows a reordering of the particles (new index k was newToOld[k]).
     void permute(std::span<const std::uint32_t> newToOld);
@@ -82,14 +94,10 @@ template <class Wanted> void WallContactColumn::reslot(std::size_t n, Wanted&& w
     next.displacementAtBuild = displacementAtBuild;
     for (std::uint32_t i = 0; i < n; ++i) {
         const std::uint32_t s = slotOf[i];
-        const bool touching = s != kNone && overlap[s] != 0.0;
-        if (!touching && !wanted(i)) continue;
-        next.particle.push_back(i);
-        next.history.push_back(s != kNone ? history[s] : ContactHistory{});
-        next.force.push_back(s != kNone ? force[s] : Vec3{});
-        next.overlap.push_back(s != kNone ? overlap[s] : 0.0);
-        next.normalForce.push_back(s != kNone ? normalForce[s] : 0.0);
-        next.normal.push_back(s != kNone ? normal[s] : Vec3{});
+        if (s != kNone && overlap[s] != 0.0)
+            next.add(i, history[s], overlap[s]);
+        else if (wanted(i))
+            next.add(i);
     }
     *this = std::move(next);
 }
