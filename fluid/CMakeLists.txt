@@ -13,10 +13,12 @@ add_library(pellet_fluid STATIC
   src/models/axial.cpp
   src/models/plug.cpp
   src/models/volume_averaged.cpp
+  src/models/implicit_momentum.cpp
   src/models/k_epsilon.cpp
   src/fast_reductions.cpp
   src/filter_modes.cpp
   src/pressure.cpp
+  src/multigrid.cpp
   src/void_fraction.cpp
   src/cfdem_big_particle.cpp
   src/coupling_params.cpp)

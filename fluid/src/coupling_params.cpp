@@ -113,7 +113,17 @@ std::vector<ParamSpec> volumeAveragedParams()
         realParam("absolute_tolerance", "m/s", "ARKStep absolute tolerance of eps u", 1e-6, 0.0, 1.0, true),
         realParam("pressure_tolerance", "-", "PCG residual of the pressure equation relative to its right-hand side",
                   1e-9, 0.0, 1e-2, true),
+        stringParam("pressure_preconditioner",
+                    "PCG's preconditioner of the pressure equation: \"two_level\" (Jacobi and the layer-averaged "
+                    "problem) or \"multigrid\" (an aggregation V-cycle; docs/fluid.md, \"volume_averaged\")",
+                    "two_level", {"two_level", "multigrid"}),
         boolParam("void_fraction_rate", "keep d eps/dt in the continuity equation (false: div(eps u) = 0)", true),
+        stringParam("predictor",
+                    "the momentum predictor: \"imex_rk\" (ARKStep, advection explicit, steps by error control "
+                    "or predictor_steps) or \"implicit_euler\" (one backward-Euler step per fluid step, "
+                    "advection with the last fluxes implicit: stable at any Courant number, first order; "
+                    "relative_tolerance sets its BiCGStab solve; docs/fluid.md, \"volume_averaged\")",
+                    "imex_rk", {"imex_rk", "implicit_euler"}),
         intParam("order", "order of the ARK IMEX method of the predictor (3: 24 evaluations per step, 4: 36)", 3, 2, 5),
         intParam("predictor_steps",
                  "0: the predictor's steps chosen by its error control (the tolerances above); n: n equal steps "
@@ -251,7 +261,16 @@ void registerFluidPlugins(Registry& r)
                    s.relativeTolerance = p.real("relative_tolerance");
                    s.absoluteTolerance = p.real("absolute_tolerance");
                    s.pressureTolerance = p.real("pressure_tolerance");
+                   s.multigridPressure = p.string("pressure_preconditioner") == "multigrid";
                    s.voidFractionRate = p.flag("void_fraction_rate");
+                   if (p.string("predictor") == "implicit_euler") {
+                       s.predictor = VolumeAveragedSettings::Predictor::ImplicitEuler;
+                       for (const char* key : {"grad_div", "predictor_steps", "order"})
+                           if (p.given(key))
+                               throw ParamError(key, std::string("'") + key +
+                                                         "' belongs to predictor = \"imex_rk\"; the implicit_euler "
+                                                         "predictor takes one step and has no grad-div term");
+                   }
                    s.order = int(p.integer("order"));
                    s.predictorSteps = int(p.integer("predictor_steps"));
                    s.gradDiv = p.real("grad_div");

@@ -105,9 +105,12 @@ std::unique_ptr<FluidModel> makeAxialModel(const AxialSettings& settings);
 /// with a Rhie-Chow correction.
 struct VolumeAveragedSettings {
     double relativeTolerance = 1e-4;
-    double absoluteTolerance = 1e-6;               ///< [m/s]
-    double pressureTolerance = 1e-9;               ///< PCG residual relative to the right-hand side
-    bool voidFractionRate = true;                  ///< keep d eps/dt in the continuity equation
+    double absoluteTolerance = 1e-6; ///< [m/s]
+    double pressureTolerance = 1e-9; ///< PCG residual relative to the right-hand side
+    bool multigridPressure = false;  ///< PCG preconditioned by multigrid (else two levels)
+    bool voidFractionRate = true;    ///< keep d eps/dt in the continuity equation
+    /// ImexRk: ARKStep, advection explicit; ImplicitEuler: one backward-Euler step, all implicit.
+    enum class Predictor { ImexRk, ImplicitEuler } predictor = Predictor::ImexRk;
     int order = 3;                                 ///< of the ARK method (2 to 5)
     int predictorSteps = 0;                        ///< fixed ARK steps per fluid step; 0: adaptive
     double gradDiv = 0.0;                          ///< grad-div coefficient gamma [m^2/s]; 0: off

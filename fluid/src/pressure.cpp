@@ -28,8 +28,9 @@ void check(int flag, const char* what)
 }
 } // namespace
 
-PressureEquation::PressureEquation(const Grid& grid) : mGrid(grid), mSun(new Sundials)
+PressureEquation::PressureEquation(const Grid& grid, Preconditioner preconditioner) : mGrid(grid), mSun(new Sundials)
 {
+    if (preconditioner == Preconditioner::Multigrid) mMultigrid = std::make_unique<AggregationMultigrid>(grid);
     check(SUNContext_Create(nullptr, &mSun->ctx), "context");
     mSun->phi = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
     mSun->rhs = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
@@ -40,7 +41,7 @@ PressureEquation::PressureEquation(const Grid& grid) : mGrid(grid), mSun(new Sun
           "PCG ATimes");
     check(SUNLinSolSetPreconditioner(
               mSun->pcg, this, nullptr,
-              [](void* s, N_Vector r, N_Vector z, sunrealtype tol, int lr) { return jacobi(s, r, z, tol, lr); }),
+              [](void* s, N_Vector r, N_Vector z, sunrealtype tol, int lr) { return precondition(s, r, z, tol, lr); }),
           "PCG preconditioner");
     check(SUNLinSolInitialize(mSun->pcg), "PCG initialize");
 }
@@ -73,6 +74,10 @@ void PressureEquation::assemble(const std::vector<double>& eps)
             const double section = g.openFraction()[c]; // whole layers: area fraction = volume fraction
             mDiag[c] += (mOutlet[c] = section * area / (0.5 * h) * eps[c]);
         }
+    }
+    if (mMultigrid) {
+        mMultigrid->setup(mDiag, mCoef);
+        return;
     }
     // A_c: a layer's diagonal is what its cells couple to other layers and to the outlet (the
     // couplings within the layer cancel); the off-diagonal is minus the summed axial couplings.
@@ -111,27 +116,35 @@ int PressureEquation::times(void* self, void* vv, void* zz)
 /// took 352 PCG iterations on the reference bed's 12 320 cells; a line preconditioner along the
 /// axis, tried, saved only 16 %: the slow modes are the layer-uniform ones, which the coarse part
 /// solves exactly.
-int PressureEquation::jacobi(void* self, void* rr, void* zz, double, int)
+int PressureEquation::precondition(void* self, void* rr, void* zz, double, int)
 {
     auto& m = *static_cast<PressureEquation*>(self);
-    const Grid& g = m.mGrid;
-    const double* a = N_VGetArrayPointer(static_cast<N_Vector>(rr));
-    double* b = N_VGetArrayPointer(static_cast<N_Vector>(zz));
+    const double* r = N_VGetArrayPointer(static_cast<N_Vector>(rr));
+    double* z = N_VGetArrayPointer(static_cast<N_Vector>(zz));
+    if (m.mMultigrid)
+        m.mMultigrid->apply(r, z);
+    else
+        m.twoLevel(r, z);
+    return 0;
+}
+
+void PressureEquation::twoLevel(const double* a, double* b)
+{
+    const Grid& g = mGrid;
     const int L = g.layers();
-    std::fill(m.mCoarseR.begin(), m.mCoarseR.end(), 0.0);
-    for (std::size_t c = 0; c < g.size(); ++c) m.mCoarseR[std::size_t(g.layer(c))] += a[c];
+    std::fill(mCoarseR.begin(), mCoarseR.end(), 0.0);
+    for (std::size_t c = 0; c < g.size(); ++c) mCoarseR[std::size_t(g.layer(c))] += a[c];
     // L D L^T of the tridiagonal A_c (off-diagonals -lower): forward, then backward.
-    auto& x = m.mCoarseX;
+    auto& x = mCoarseX;
     for (int l = 0; l < L; ++l) {
         const auto k = std::size_t(l);
-        x[k] = m.mCoarseR[k] + (l > 0 ? m.mCoarseLower[k] * x[k - 1] / m.mCoarsePivot[k - 1] : 0.0);
+        x[k] = mCoarseR[k] + (l > 0 ? mCoarseLower[k] * x[k - 1] / mCoarsePivot[k - 1] : 0.0);
     }
     for (int l = L - 1; l >= 0; --l) {
         const auto k = std::size_t(l);
-        x[k] = (x[k] + (l + 1 < L ? m.mCoarseLower[k + 1] * x[k + 1] : 0.0)) / m.mCoarsePivot[k];
+        x[k] = (x[k] + (l + 1 < L ? mCoarseLower[k + 1] * x[k + 1] : 0.0)) / mCoarsePivot[k];
     }
-    for (std::size_t c = 0; c < g.size(); ++c) b[c] = a[c] / m.mDiag[c] + x[std::size_t(g.layer(c))];
-    return 0;
+    for (std::size_t c = 0; c < g.size(); ++c) b[c] = a[c] / mDiag[c] + x[std::size_t(g.layer(c))];
 }
 
 int PressureEquation::solve(const std::vector<double>& b, std::vector<double>& phi, double relativeTolerance)

@@ -3,19 +3,23 @@
 // "volume_averaged"): for each cell c,
 //     sum_f C_f (phi_n - phi_c) - C_out phi_c = b_c,   C_f = a_f h eps_f,  C_out = a h eps_c/(h/2),
 // zero flux through walls and the inlet, phi = 0 half a cell above the top cells (the outlet).
-// SPD after a sign change; solved by SUNDIALS PCG with a two-level preconditioner: Jacobi plus
-// an exact solve of the layer-averaged (1D, tridiagonal) problem, which removes the slow axial
-// modes of a long pipe.
+// SPD after a sign change; solved by SUNDIALS PCG, preconditioned by either two levels, Jacobi
+// plus an exact solve of the layer-averaged (1D, tridiagonal) problem, which removes the slow
+// axial modes of a long pipe, or an aggregation multigrid V-cycle (multigrid.hpp).
+#include "multigrid.hpp"
+
 #include "pellet/fluid/grid.hpp"
 
 #include <array>
+#include <memory>
 #include <vector>
 
 namespace pellet::fluid {
 
 class PressureEquation {
 public:
-    explicit PressureEquation(const Grid& grid);
+    enum class Preconditioner { TwoLevel, Multigrid };
+    PressureEquation(const Grid& grid, Preconditioner preconditioner);
     ~PressureEquation();
     PressureEquation(const PressureEquation&) = delete;
     PressureEquation& operator=(const PressureEquation&) = delete;
@@ -31,7 +35,8 @@ public:
 
 private:
     static int times(void* self, void* v, void* z);
-    static int jacobi(void* self, void* r, void* z, double tol, int lr);
+    static int precondition(void* self, void* r, void* z, double tol, int lr);
+    void twoLevel(const double* r, double* z);
 
     const Grid& mGrid;
     struct Sundials;
@@ -41,6 +46,7 @@ private:
     // The two-level preconditioner's coarse problem: one unknown per layer (R sums a layer's
     // cells), A_c = R A R^T, tridiagonal; its LDL^T pivots and couplings.
     std::vector<double> mCoarsePivot, mCoarseLower, mCoarseR, mCoarseX;
+    std::unique_ptr<AggregationMultigrid> mMultigrid; ///< null: the two-level preconditioner
 };
 
 } // namespace pellet::fluid

@@ -73,6 +73,10 @@ class LaminarPipe : public ::testing::TestWithParam<PipeVariant> {};
 TEST_P(LaminarPipe, FlowIsPoiseuille)
 {
     std::string text = kEmptyPipe;
+    if (GetParam().keys.find("coupling_interval") != std::string::npos) {
+        text.replace(text.find("coupling_interval = 100\n"), 24, "");
+        text.replace(text.find("duration = 1.0"), 14, "duration = 8.0"); // twenty fluid steps
+    }
     text.replace(text.find("forces = []"), 11, "forces = []\n" + GetParam().keys);
     const Scene s = runText(text, "pipe.toml");
     const World& w = *s.world;
@@ -111,7 +115,13 @@ TEST_P(LaminarPipe, FlowIsPoiseuille)
 
 INSTANTIATE_TEST_SUITE_P(VolumeAveraged, LaminarPipe,
                          ::testing::Values(PipeVariant{"Plain", ""}, PipeVariant{"WithGradDiv", "grad_div = 1e-3"},
-                                           PipeVariant{"OneFixedPredictorStep", "predictor_steps = 1\norder = 2"}),
+                                           PipeVariant{"OneFixedPredictorStep", "predictor_steps = 1\norder = 2"},
+                                           PipeVariant{"ImplicitEuler", "predictor = \"implicit_euler\""},
+                                           PipeVariant{"MultigridPressure", "pressure_preconditioner = \"multigrid\""},
+                                           // Fluid steps of 0.4 s: an advective Courant number of 3 on the
+                                           // axis, which only the implicit step is built for.
+                                           PipeVariant{"ImplicitEulerAtCourant3",
+                                                       "predictor = \"implicit_euler\"\ncoupling_interval = 4000"}),
                          [](const ::testing::TestParamInfo<PipeVariant>& p) { return p.param.name; });
 
 TEST(Axial, LaminarPipeReachesHagenPoiseuilleAndContinuity)
@@ -180,9 +190,13 @@ duration = 1.0
 // the pressure gradient far from the inlet against Blasius' friction factor f = 0.316 Re^-1/4
 // (smooth pipes, 4e3 < Re < 1e5; dp/dz = f rho U^2 / (2 D) = 334 Pa/m). Cells of D/5: the
 // wall cells' centres sit at y+ of about 110, in the log layer the wall functions assume.
-TEST(KEpsilon, DevelopedPipeFlowHasTheBlasiusPressureGradient)
+/// The developed flow is a steady state: the predictor and the pressure's preconditioner must
+/// not change it beyond the solvers' tolerances.
+class TurbulentPipe : public ::testing::TestWithParam<PipeVariant> {};
+
+TEST_P(TurbulentPipe, DevelopedFlowHasTheBlasiusPressureGradient)
 {
-    const std::string text = test::kGlass + test::oneSphere(0.01, 0.2e-3, true) + R"(
+    std::string text = test::kGlass + test::oneSphere(0.01, 0.2e-3, true) + R"(
 [fluid]
 model = "volume_averaged"
 region = "cylinder"
@@ -201,6 +215,7 @@ accept_large_dt = true
 [[stage]]
 duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
 )";
+    text.replace(text.find("forces = []"), 11, "forces = []\n" + GetParam().keys);
     const Scene s = runText(text, "turbulent_pipe.toml");
     const fluid::FluidView* fluid = &fluidOf(s);
     const fluid::Grid& g = fluid->grid();
@@ -240,6 +255,13 @@ duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
     const double powerLaw = U * 120.0 / 98.0 * std::pow(1.0 - nearest / 0.0127, 1.0 / 7.0);
     EXPECT_NEAR(uCentre, powerLaw, 0.05 * powerLaw);
 }
+
+INSTANTIATE_TEST_SUITE_P(KEpsilon, TurbulentPipe,
+                         ::testing::Values(PipeVariant{"Default", ""},
+                                           PipeVariant{"ImplicitEulerMultigrid",
+                                                       "predictor = \"implicit_euler\"\npressure_preconditioner = "
+                                                       "\"multigrid\""}),
+                         [](const ::testing::TestParamInfo<PipeVariant>& p) { return p.param.name; });
 
 // A frozen bed of 1 mm spheres in a viscous liquid (mu = 0.1 Pa s): the drag rate beta dt_f/(rho
 // eps) is about 3, past the explicit limit of 2. With the drag's dependence on u implicit the
@@ -292,6 +314,8 @@ duration = 0.1
     const double ergun = 150.0 * 0.1 * (1 - e) * (1 - e) * 1e-3 / (e * e * e * d * d) * 0.02;
     EXPECT_NEAR(dp, ergun, 0.07 * ergun);
     EXPECT_LT(iterations, 0.5 * iterationsExplicit);
+    const double dpEuler = run(true, "particle_drag", "predictor = \"implicit_euler\"\n").first;
+    EXPECT_NEAR(dpEuler, dp, 1e-3 * dp) << "the implicit-Euler predictor";
     std::cout << "dp " << dp << " Pa (explicit " << dpExplicit << ", Ergun " << ergun << "), GMRES iterations "
               << iterations << " (explicit " << iterationsExplicit << ")\n";
     // CFDEM's exchange, the fluid's drag -K_c (u - Us_c) all implicit (here Us = 0), is the drag

@@ -11,6 +11,7 @@
 #include "../model.hpp"
 #include "../pressure.hpp"
 #include "imex.hpp"
+#include "implicit_momentum.hpp"
 #include "k_epsilon.hpp"
 
 #include <arkode/arkode_arkstep.h>
@@ -70,24 +71,10 @@ public:
         const double top = grid.region().zMax;
         for (std::size_t c = 0; c < n; ++c) mP[c] = fluid.density * fluid.gravity.z * (grid.center(c).z - top);
         setInitialFluxes(t);
-        mY = N_VNew_Serial(sunindextype(3 * n), mCtx);
-        packState();
-        // Before ARKStep and GMRES clone their vectors from mY, so that theirs have them too.
-        check(N_VEnableFusedOps_Serial(mY, SUNTRUE), "fused vector operations");
-        useFastReductions(mY);
-        mArk.emplace("volume_averaged", explicitRhs, implicitRhs, this, t, mY, mCtx, mSettings.relativeTolerance,
-                     mSettings.absoluteTolerance);
-        void* ark = mArk->memory();
-        mGmres = SUNLinSol_SPGMR(mY, SUN_PREC_LEFT, 10, mCtx);
-        // Classical Gram-Schmidt: one fused multi-dot per Krylov vector (the modified one's
-        // separate dot products took 40 % of the predictor).
-        check(SUNLinSol_SPGMRSetGSType(mGmres, SUN_CLASSICAL_GS), "GMRES Gram-Schmidt");
-        check(ARKStepSetLinearSolver(ark, mGmres, nullptr), "ARKStepSetLinearSolver");
-        check(ARKStepSetLinear(ark, 0), "ARKStepSetLinear"); // the implicit part is linear (affine)
-        check(ARKStepSetPreconditioner(ark, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
-        check(ARKStepSetOrder(ark, mSettings.order), "ARKStepSetOrder");
-        mArk->setFixedSteps(mSettings.predictorSteps);
-        mPressure = std::make_unique<PressureEquation>(grid);
+        if (mSettings.predictor == VolumeAveragedSettings::Predictor::ImexRk) createImexPredictor(t);
+        mPressure = std::make_unique<PressureEquation>(grid, mSettings.multigridPressure
+                                                                 ? PressureEquation::Preconditioner::Multigrid
+                                                                 : PressureEquation::Preconditioner::TwoLevel);
         mPressure->assemble(mEps);
         if (mSettings.kEpsilon) {
             KEpsilonSettings k;
@@ -111,7 +98,7 @@ public:
             return out;
         };
         s["u"] = flat(mU), s["grad_p"] = flat(mGradP), s["flux"] = flat(mFlux), s["p"] = mP;
-        s["last_step"] = {mArk->lastStep()};
+        s["last_step"] = {mArk ? mArk->lastStep() : 0.0};
         if (mTurbulence) {
             const auto fields = mTurbulence->state();
             for (std::size_t k = 0; k < fields.size(); ++k) s["turbulence_" + std::to_string(k)] = *fields[k];
@@ -133,12 +120,33 @@ public:
         };
         unflat(column("u", 3 * n), mU), unflat(column("grad_p", 3 * n), mGradP), unflat(column("flux", 3 * n), mFlux);
         mP = column("p", n);
-        mArk->setLastStep(column("last_step", 1)[0]);
+        if (mArk) mArk->setLastStep(column("last_step", 1)[0]);
         if (mTurbulence) {
             const auto fields = mTurbulence->state();
             for (std::size_t k = 0; k < fields.size(); ++k)
                 *fields[k] = column("turbulence_" + std::to_string(k), fields[k]->size());
         }
+    }
+
+    void createImexPredictor(double t)
+    {
+        mY = N_VNew_Serial(sunindextype(3 * mGrid->size()), mCtx);
+        packState();
+        // Before ARKStep and GMRES clone their vectors from mY, so that theirs have them too.
+        check(N_VEnableFusedOps_Serial(mY, SUNTRUE), "fused vector operations");
+        useFastReductions(mY);
+        mArk.emplace("volume_averaged", explicitRhs, implicitRhs, this, t, mY, mCtx, mSettings.relativeTolerance,
+                     mSettings.absoluteTolerance);
+        void* ark = mArk->memory();
+        mGmres = SUNLinSol_SPGMR(mY, SUN_PREC_LEFT, 10, mCtx);
+        // Classical Gram-Schmidt: one fused multi-dot per Krylov vector (the modified one's
+        // separate dot products took 40 % of the predictor).
+        check(SUNLinSol_SPGMRSetGSType(mGmres, SUN_CLASSICAL_GS), "GMRES Gram-Schmidt");
+        check(ARKStepSetLinearSolver(ark, mGmres, nullptr), "ARKStepSetLinearSolver");
+        check(ARKStepSetLinear(ark, 0), "ARKStepSetLinear"); // the implicit part is linear (affine)
+        check(ARKStepSetPreconditioner(ark, viscousSetup, viscousJacobi), "ARKStepSetPreconditioner");
+        check(ARKStepSetOrder(ark, mSettings.order), "ARKStepSetOrder");
+        mArk->setFixedSteps(mSettings.predictorSteps);
     }
 
     static double hydraulicDiameter(const Region& r)
@@ -173,12 +181,18 @@ public:
         rebuildViscous();
 
         auto t0 = Clock::now();
-        packState();
-        const ImexIntegrator::Counts counts = mArk->advance(t, dt, mY);
-        report.predictorSteps = counts.steps;
-        report.predictorEvaluations = counts.evaluations;
-        report.predictorLinearIterations = counts.linearIterations;
-        unpackState();
+        if (mArk) {
+            packState();
+            const ImexIntegrator::Counts counts = mArk->advance(t, dt, mY);
+            report.predictorSteps = counts.steps;
+            report.predictorEvaluations = counts.evaluations;
+            report.predictorLinearIterations = counts.linearIterations;
+            unpackState();
+        } else {
+            report.predictorLinearIterations = implicitEulerStep(t, dt);
+            report.predictorSteps = 1;
+            report.predictorEvaluations = 2 * report.predictorLinearIterations; // products with A
+        }
         report.predictorSeconds = since(t0);
 
         t0 = Clock::now();
@@ -238,6 +252,27 @@ private:
     double wallConductance(std::size_t c, double nu) const
     {
         return mTurbulence ? mTurbulence->wallConductance()[c] : nu / mGrid->wallDistance(c);
+    }
+
+    // --- momentum: one backward-Euler step (predictor = "implicit_euler") ---------------
+    /// Returns the linear solver's iterations.
+    int implicitEulerStep(double t, double dt)
+    {
+        const std::size_t n = mGrid->size();
+        const double rho = mFluid.density;
+        mSource.resize(n);
+        for (std::size_t c = 0; c < n; ++c)
+            mSource[c] = mEps[c] * mFluid.gravity - (mEps[c] / rho) * mGradP[c] -
+                         (1.0 / (rho * mGrid->openVolume(c))) * mDrag[c];
+        const MomentumStep step{*mGrid,
+                                mEps,
+                                mFlux,
+                                mViscousEps,
+                                mSettings.implicitDrag ? mDragRate : mNoRate,
+                                mSource,
+                                mFluid.superficialVelocity(t + dt),
+                                dt};
+        return mImplicitMomentum.solve(step, mU, mSettings.relativeTolerance).iterations;
     }
 
     // --- momentum: explicit part (advection, pressure, gravity, exchanged drag) ---------
@@ -336,14 +371,6 @@ private:
                 if (count) dy[3 * c + std::size_t(d)] += gamma * sum / count;
             }
     }
-    /// The viscous operator as coefficients over each cell's open volume; they change only with
-    /// eps and nu_t, so they are rebuilt once per fluid step, not in each of GMRES's products.
-    struct ViscousStencil {
-        std::vector<std::array<double, 6>> face;            ///< a_f / V_c (0: no neighbour)
-        std::vector<std::array<std::uint32_t, 6>> neighbor; ///< the cell itself where none
-        std::vector<double> diag;                           ///< (sum_f a_f + a_inlet + a_wall) / V_c
-        std::vector<double> inlet;                          ///< a_inlet / V_c (bottom cells, else 0)
-    };
     /// div(eps nu grad u) (withEps) or nu lap u (for div tau), with no slip on the lateral wall
     /// (its area in the cell at its distance from the centre, or the wall function's u_tau^2/|u|).
     void buildViscous(ViscousStencil& S, bool withEps) const
@@ -563,7 +590,10 @@ private:
     std::vector<double> mEps, mP, mViscousDiag, mResidual, mInverseEps;
     ViscousStencil mViscousEps, mViscousPlain;
     std::vector<Vec3> mVelocityScratch, mVelocityAtStart;
-    std::vector<double> mDragRate;                ///< beta_c / (rho V_c) of the implicit drag [1/s]
+    std::vector<double> mDragRate;     ///< beta_c / (rho V_c) of the implicit drag [1/s]
+    const std::vector<double> mNoRate; ///< the explicit drag's (none)
+    std::vector<Vec3> mSource;         ///< implicit_euler: the explicit part per cell
+    ImplicitMomentum mImplicitMomentum;
     const std::vector<double>* mEpsOld = nullptr; ///< eps at the start of the fluid step
     double mDt = 1.0;
     std::vector<Vec3> mU, mGradP, mDrag;

@@ -1,0 +1,56 @@
+#pragma once
+// The volume_averaged model's `predictor = "implicit_euler"`: the momentum over one fluid step
+// in a single backward-Euler step with every term that depends on u implicit (docs/fluid.md,
+// "volume_averaged"). With the face fluxes F of the last projection frozen, upwind advection is
+// linear in u, so the step is one linear system per fluid step,
+//   (eps_c/dt + r_c) u_c + (1/V_c) sum_f upwind(F_f) u - div(eps nu grad u)_c
+//       = (eps_c/dt + r_c) u_c^n + s_c,
+// with r_c the implicit drag's rate and s_c the explicit part (gravity, the frozen pressure
+// gradient, the exchanged drag, the inflow). The same matrix holds for the three components.
+// Its off-diagonals are all <= 0 and it is diagonally dominant wherever the fluxes balance,
+// so the step is stable for any Courant number (the explicit advection of the ARK predictor is
+// not), at first order in dt, as the fractional step already is.
+#include "viscous_stencil.hpp"
+
+#include "pellet/engine/vec3.hpp"
+#include "pellet/fluid/grid.hpp"
+
+#include <array>
+#include <vector>
+
+namespace pellet::fluid {
+
+/// What one backward-Euler momentum step needs, all at the step's end except the fluxes.
+struct MomentumStep {
+    const Grid& grid;
+    const std::vector<double>& eps;
+    const std::vector<std::array<double, 3>>& flux; ///< volume fluxes through +x, +y, +z [m^3/s]
+    const ViscousStencil& viscous;                  ///< div(eps nu grad u)
+    const std::vector<double>& dragRate;            ///< r_c [1/s]; empty: no implicit drag
+    const std::vector<Vec3>& source;                ///< s_c without the inflow [m/s^2]
+    double inflow;                                  ///< superficial inflow velocity [m/s]
+    double dt;                                      ///< [s]
+};
+
+class ImplicitMomentum {
+public:
+    struct Result {
+        int iterations = 0;
+        double residual = 0.0; ///< ||b - A u|| / ||b|| at the end
+    };
+    /// Solves for u from u (on entry u^n, the initial guess) to ||b - A u|| <= tolerance ||b||
+    /// by BiCGStab with a Jacobi preconditioner. Throws std::runtime_error if it stalls.
+    Result solve(const MomentumStep& step, std::vector<Vec3>& u, double tolerance);
+
+private:
+    void assemble(const MomentumStep& step, const std::vector<Vec3>& u);
+    void apply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const;
+
+    // The system: (A u)_c = diag_c u_c + sum_f off_cf u_neighbor(c, f), right-hand side b.
+    std::vector<double> mDiag;
+    std::vector<std::array<double, 6>> mOff;
+    const std::vector<std::array<std::uint32_t, 6>>* mNeighbor = nullptr;
+    std::vector<Vec3> mB, mR, mRHat, mP, mV, mS, mT, mY, mZ;
+};
+
+} // namespace pellet::fluid
