@@ -190,11 +190,14 @@ duration = 1.0
 // the pressure gradient far from the inlet against Blasius' friction factor f = 0.316 Re^-1/4
 // (smooth pipes, 4e3 < Re < 1e5; dp/dz = f rho U^2 / (2 D) = 334 Pa/m). Cells of D/5: the
 // wall cells' centres sit at y+ of about 110, in the log layer the wall functions assume.
-/// The developed flow is a steady state: the predictor and the pressure's preconditioner must
-/// not change it beyond the solvers' tolerances.
-class TurbulentPipe : public ::testing::TestWithParam<PipeVariant> {};
+namespace {
 
-TEST_P(TurbulentPipe, DevelopedFlowHasTheBlasiusPressureGradient)
+struct DevelopedPipe {
+    double gradient, uCentre, nearest, blasius; ///< dp/dz over 0.95-1.15 m, u near the axis at r = nearest
+};
+
+/// The 1 m pipe at Re 20 000 after 2.5 s, with [fluid] keys added.
+DevelopedPipe developedTurbulentPipe(const std::string& keys)
 {
     std::string text = test::kGlass + test::oneSphere(0.01, 0.2e-3, true) + R"(
 [fluid]
@@ -215,7 +218,7 @@ accept_large_dt = true
 [[stage]]
 duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
 )";
-    text.replace(text.find("forces = []"), 11, "forces = []\n" + GetParam().keys);
+    text.replace(text.find("forces = []"), 11, "forces = []\n" + keys);
     const Scene s = runText(text, "turbulent_pipe.toml");
     const fluid::FluidView* fluid = &fluidOf(s);
     const fluid::Grid& g = fluid->grid();
@@ -243,7 +246,19 @@ duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
             std::cout << z << " " << -gradient[l] / weight[l] << " " << centre[l] / count[l] << "\n";
         if (z > 0.95 && z < 1.15) developed += -gradient[l] / weight[l], uCentre += centre[l] / count[l], n += 1.0;
     }
-    developed /= n, uCentre /= n;
+    return {developed / n, uCentre / n, nearest, blasius};
+}
+
+} // namespace
+
+/// The developed flow is a steady state: the predictor, the k-epsilon transport and the
+/// pressure's preconditioner must not change it beyond the solvers' tolerances.
+class TurbulentPipe : public ::testing::TestWithParam<PipeVariant> {};
+
+TEST_P(TurbulentPipe, DevelopedFlowHasTheBlasiusPressureGradient)
+{
+    const double U = 0.8;
+    const auto [developed, uCentre, nearest, blasius] = developedTurbulentPipe(GetParam().keys);
     std::cout << "dp/dz " << developed << " Pa/m over z = 0.95-1.15 m (Blasius " << blasius << "), u at r = " << nearest
               << " m " << uCentre / U << " U\n";
     // Measured 12.6 % low: the cut cells at the wall (7 % low in laminar flow at 10 cells across,
@@ -254,6 +269,12 @@ duration = 2.5             # steady by then: 4 s gives the same gradient to 1e-6
     // 1.19 U; Poiseuille would give 1.84 U).
     const double powerLaw = U * 120.0 / 98.0 * std::pow(1.0 - nearest / 0.0127, 1.0 / 7.0);
     EXPECT_NEAR(uCentre, powerLaw, 0.05 * powerLaw);
+    if (!GetParam().keys.empty()) {
+        // The default settings' steady state (a wall cell's k and e taken as unknowns of the
+        // implicit solve, instead of the wall function's values, moved it by 3 %).
+        const double reference = developedTurbulentPipe("").gradient;
+        EXPECT_NEAR(developed, reference, 2e-3 * reference);
+    }
 }
 
 INSTANTIATE_TEST_SUITE_P(KEpsilon, TurbulentPipe,

@@ -10,10 +10,8 @@
 // Its off-diagonals are all <= 0 and it is diagonally dominant wherever the fluxes balance,
 // so the step is stable for any Courant number (the explicit advection of the ARK predictor is
 // not), at first order in dt, as the fractional step already is.
+#include "stencil_solver.hpp"
 #include "viscous_stencil.hpp"
-
-#include "pellet/engine/vec3.hpp"
-#include "pellet/fluid/grid.hpp"
 
 #include <array>
 #include <vector>
@@ -34,23 +32,16 @@ struct MomentumStep {
 
 class ImplicitMomentum {
 public:
-    struct Result {
-        int iterations = 0;
-        double residual = 0.0; ///< ||b - A u|| / ||b|| at the end
-    };
-    /// Solves for u from u (on entry u^n, the initial guess) to ||b - A u|| <= tolerance ||b||
-    /// by BiCGStab with a Jacobi preconditioner. Throws std::runtime_error if it stalls.
-    Result solve(const MomentumStep& step, std::vector<Vec3>& u, double tolerance);
+    /// Solves for u (on entry u^n, also the initial guess), the residual reduced by tolerance.
+    /// Throws std::runtime_error if the solver fails.
+    BiCGStabResult solve(const MomentumStep& step, std::vector<Vec3>& u, double tolerance);
 
 private:
     void assemble(const MomentumStep& step, const std::vector<Vec3>& u);
-    void apply(const std::vector<Vec3>& x, std::vector<Vec3>& y) const;
 
-    // The system: (A u)_c = diag_c u_c + sum_f off_cf u_neighbor(c, f), right-hand side b.
-    std::vector<double> mDiag;
-    std::vector<std::array<double, 6>> mOff;
-    const std::vector<std::array<std::uint32_t, 6>>* mNeighbor = nullptr;
-    std::vector<Vec3> mB, mR, mRHat, mP, mV, mS, mT, mY, mZ;
+    StencilMatrix mA; ///< rows multiplied by V_c [m^3/s]
+    std::vector<Vec3> mB;
+    BiCGStabWork<Vec3> mWork;
 };
 
 } // namespace pellet::fluid

@@ -87,6 +87,77 @@ void KEpsilon::advance(const FluidProperties& fluid, double t, double dt, const 
                        const std::vector<std::array<double, 3>>& flux, const std::vector<double>& alpha,
                        const std::vector<double>& alphaOld)
 {
+    if (mSettings.implicitTransport)
+        advanceImplicit(fluid, t, dt, u, flux, alpha, alphaOld);
+    else
+        advanceExplicit(fluid, t, dt, u, flux, alpha, alphaOld);
+    updateViscosity();
+}
+
+void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt, const std::vector<Vec3>& u,
+                               const std::vector<std::array<double, 3>>& flux, const std::vector<double>& alpha,
+                               const std::vector<double>& alphaOld)
+{
+    const Grid& g = mGrid;
+    const std::size_t n = g.size();
+    const double h = g.cellSize(), nu = fluid.viscosity / fluid.density;
+    if (mA.diag.size() != n) {
+        mA.resize(n);
+        for (std::size_t c = 0; c < n; ++c)
+            for (std::size_t f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[f];
+                mA.neighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+            }
+    }
+    mProduction.resize(n);
+    mB.resize(n);
+    for (std::size_t c = 0; c < n; ++c) mProduction[c] = mNut[c] * strainRate2(u, c);
+    const std::vector<double> kOld = mK, eOld = mE;
+    // The wall functions first: their k and e are fixed values of the wall cells' rows, which
+    // is what the interior cells balance against (as after each explicit sub-step).
+    updateWalls(fluid, u);
+    const double inflow = fluid.superficialVelocity(t + dt);
+    // One field: (alpha V/dt + alpha V sink) q + advection - diffusion = alphaOld V q^n/dt + alpha V
+    // source, with the sink and source rates from the old k and e.
+    auto solveField = [&](std::vector<double>& q, double sigma, double inletValue, auto sinkRate, auto source) {
+        for (std::size_t c = 0; c < n; ++c) {
+            if (mWallCell[c]) {
+                mA.diag[c] = 1.0, mA.off[c] = {}, mB[c] = q[c];
+                continue;
+            }
+            const double V = g.openVolume(c);
+            double diag = alpha[c] * V * (1.0 / dt + sinkRate(c));
+            std::array<double, 6> off{};
+            for (std::size_t f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[f];
+                if (nb < 0) continue;
+                const auto m = std::size_t(nb);
+                const double D = 0.5 * (alpha[c] + alpha[m]) * g.faceFraction(c, int(f)) * h *
+                                 (nu + 0.5 * (mNut[c] + mNut[m]) / sigma);
+                diag += D;
+                off[f] -= D;
+            }
+            double b = alphaOld[c] * V * q[c] / dt + alpha[c] * V * source(c);
+            if (addUpwindAdvection(g, flux, c, diag, off)) b += inflow * g.openFraction()[c] * h * h * inletValue;
+            mA.diag[c] = diag;
+            mA.off[c] = off;
+            mB[c] = b;
+        }
+        solveBiCGStab(mA, mB, q, 1e-8, mWork, "k-epsilon");
+    };
+    solveField(
+        mK, sigmaK, inletK(fluid, t + dt), [&](std::size_t c) { return eOld[c] / kOld[c]; },
+        [&](std::size_t c) { return mProduction[c]; });
+    solveField(
+        mE, sigmaE, inletEpsilon(fluid, t + dt), [&](std::size_t c) { return C2 * eOld[c] / kOld[c]; },
+        [&](std::size_t c) { return C1 * mProduction[c] * eOld[c] / kOld[c]; });
+    for (std::size_t c = 0; c < n; ++c) mK[c] = std::max(kFloor, mK[c]), mE[c] = std::max(eFloor, mE[c]);
+}
+
+void KEpsilon::advanceExplicit(const FluidProperties& fluid, double t, double dt, const std::vector<Vec3>& u,
+                               const std::vector<std::array<double, 3>>& flux, const std::vector<double>& alpha,
+                               const std::vector<double>& alphaOld)
+{
     const Grid& g = mGrid;
     const std::size_t n = g.size();
     const double h = g.cellSize(), nu = fluid.viscosity / fluid.density;
@@ -150,7 +221,6 @@ void KEpsilon::advance(const FluidProperties& fluid, double t, double dt, const 
         for (std::size_t c = 0; c < n; ++c) mK[c] = std::max(kFloor, k[c]), mE[c] = std::max(eFloor, e[c]);
         updateWalls(fluid, u);
     }
-    updateViscosity();
 }
 
 } // namespace pellet::fluid

@@ -5,10 +5,14 @@
 //   d(alpha k)/dt + div(F k) = div(alpha (nu + nu_t/sigma_k) grad k) + alpha (G - e)
 //   d(alpha e)/dt + div(F e) = div(alpha (nu + nu_t/sigma_e) grad e) + alpha (C1 G e/k - C2 e^2/k)
 //   nu_t = C_mu k^2 / e,   G = 2 nu_t S:S.
-// Advanced once per fluid step after the projection: explicit sub-steps (upwind advection,
-// diffusion, production) with the sinks implicit, which keeps k and e positive. Walls:
+// Advanced once per fluid step after the projection, either by explicit sub-steps (upwind
+// advection, diffusion, production; the sinks implicit, which keeps k and e positive; the steps
+// limited by the advective and diffusive Courant numbers) or, with `implicitTransport`, by one
+// backward-Euler step with advection, diffusion and the sinks implicit (one M-matrix system
+// per field, solved by BiCGStab; positive for any step). Walls:
 // equilibrium wall functions (the log law gives u_tau in each wall cell, k and e follow).
 #include "../model.hpp"
+#include "stencil_solver.hpp"
 
 #include <array>
 #include <vector>
@@ -16,10 +20,11 @@
 namespace pellet::fluid {
 
 struct KEpsilonSettings {
-    double inletIntensity = 0.05; ///< I: k_in = 1.5 (I U)^2
-    double inletLength = 0.0;     ///< l: e_in = C_mu^(3/4) k_in^(3/2) / l [m]; 0: 0.07 D_h
-    double initialK = -1.0;       ///< [m^2/s^2]; < 0: the inlet's value
-    double initialEpsilon = -1.0; ///< [m^2/s^3]; < 0: the inlet's value
+    double inletIntensity = 0.05;   ///< I: k_in = 1.5 (I U)^2
+    double inletLength = 0.0;       ///< l: e_in = C_mu^(3/4) k_in^(3/2) / l [m]; 0: 0.07 D_h
+    double initialK = -1.0;         ///< [m^2/s^2]; < 0: the inlet's value
+    double initialEpsilon = -1.0;   ///< [m^2/s^3]; < 0: the inlet's value
+    bool implicitTransport = false; ///< one backward-Euler step per fluid step (else explicit sub-steps)
 };
 
 class KEpsilon {
@@ -47,6 +52,12 @@ private:
     double inletK(const FluidProperties& fluid, double t) const;
     double inletEpsilon(const FluidProperties& fluid, double t) const;
     void updateWalls(const FluidProperties& fluid, const std::vector<Vec3>& u);
+    void advanceExplicit(const FluidProperties& fluid, double t, double dt, const std::vector<Vec3>& u,
+                         const std::vector<std::array<double, 3>>& flux, const std::vector<double>& alpha,
+                         const std::vector<double>& alphaOld);
+    void advanceImplicit(const FluidProperties& fluid, double t, double dt, const std::vector<Vec3>& u,
+                         const std::vector<std::array<double, 3>>& flux, const std::vector<double>& alpha,
+                         const std::vector<double>& alphaOld);
     void updateViscosity();
     /// 2 S:S of cell c from central differences of u.
     double strainRate2(const std::vector<Vec3>& u, std::size_t c) const;
@@ -56,6 +67,9 @@ private:
     double mLength;
     std::vector<double> mK, mE, mNut, mWall;
     std::vector<char> mWallCell;
+    StencilMatrix mA; ///< implicitTransport: the system of one field
+    std::vector<double> mB, mProduction;
+    BiCGStabWork<double> mWork;
 };
 
 } // namespace pellet::fluid

@@ -80,6 +80,7 @@ public:
             KEpsilonSettings k;
             k.inletIntensity = mSettings.inletIntensity, k.inletLength = mSettings.inletLength;
             k.initialK = mSettings.initialK, k.initialEpsilon = mSettings.initialEpsilon;
+            k.implicitTransport = mSettings.predictor == VolumeAveragedSettings::Predictor::ImplicitEuler;
             mTurbulence = std::make_unique<KEpsilon>(grid, k, hydraulicDiameter(grid.region()));
             mTurbulence->initialize(fluid, t);
         }

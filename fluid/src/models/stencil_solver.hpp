@@ -1,0 +1,153 @@
+#pragma once
+// A 7-point system on the fluid grid's cells, (A x)_c = diag_c x_c + sum_f off_cf x_nb(c,f), for
+// a scalar field (double) or one matrix shared by the three components of a vector field (Vec3),
+// and its solution by BiCGStab (van der Vorst 1992) right-preconditioned by the diagonal. The
+// implicit-Euler steps of momentum and of k-epsilon build such systems: upwind advection makes
+// them non-symmetric, so PCG does not apply.
+#include "pellet/engine/vec3.hpp"
+#include "pellet/fluid/grid.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace pellet::fluid {
+
+struct StencilMatrix {
+    std::vector<double> diag;
+    std::vector<std::array<double, 6>> off;             ///< 0 where no neighbour
+    std::vector<std::array<std::uint32_t, 6>> neighbor; ///< the cell itself where none
+
+    void resize(std::size_t n) { diag.resize(n), off.resize(n), neighbor.resize(n); }
+};
+
+/// Adds, to row c of a system in units of [field x m^3/s], the upwind advection by the face
+/// volume fluxes F (through each cell's +x, +y, +z faces); out through the outlet with the
+/// cell's own value (zero gradient). Returns whether c has an inlet face, whose inflow (the
+/// inlet's value times its volume flux) belongs on the caller's right-hand side.
+inline bool addUpwindAdvection(const Grid& g, const std::vector<std::array<double, 3>>& flux, std::size_t c,
+                               double& diag, std::array<double, 6>& off)
+{
+    const auto& nb = g.neighbors(c);
+    bool inlet = false;
+    for (std::size_t d = 0; d < 3; ++d) {
+        const double out = flux[c][d];
+        if (nb[2 * d + 1] >= 0) {
+            if (out > 0)
+                diag += out;
+            else
+                off[2 * d + 1] += out;
+        } else if (d == 2 && g.layer(c) == g.layers() - 1) {
+            diag += out;
+        }
+        if (nb[2 * d] >= 0) {
+            const double in = flux[std::size_t(nb[2 * d])][d];
+            if (in > 0)
+                off[2 * d] -= in;
+            else
+                diag -= in;
+        } else if (d == 2 && g.layer(c) == 0) {
+            inlet = true;
+        }
+    }
+    return inlet;
+}
+
+namespace detail {
+inline double dotOf(double a, double b) { return a * b; }
+inline double dotOf(const Vec3& a, const Vec3& b) { return dot(a, b); }
+
+template <class T> double dotAll(const std::vector<T>& a, const std::vector<T>& b)
+{
+    // Four partial sums: one running total would make every addition wait for the last.
+    double s[4] = {0, 0, 0, 0};
+    const std::size_t n = a.size();
+    std::size_t c = 0;
+    for (; c + 4 <= n; c += 4)
+        for (std::size_t k = 0; k < 4; ++k) s[k] += dotOf(a[c + k], b[c + k]);
+    for (; c < n; ++c) s[0] += dotOf(a[c], b[c]);
+    return (s[0] + s[1]) + (s[2] + s[3]);
+}
+} // namespace detail
+
+/// Work vectors of the solver, kept between calls.
+template <class T> struct BiCGStabWork {
+    std::vector<T> r, rHat, p, v, s, t, y, z;
+};
+
+struct BiCGStabResult {
+    int iterations = 0;
+    double residual = 0.0; ///< ||b - A x|| / ||b|| at the end
+};
+
+template <class T> void applyStencil(const StencilMatrix& A, const std::vector<T>& x, std::vector<T>& y)
+{
+    for (std::size_t c = 0; c < x.size(); ++c) {
+        T s = A.diag[c] * x[c];
+        for (std::size_t f = 0; f < 6; ++f) s += A.off[c][f] * x[A.neighbor[c][f]];
+        y[c] = s;
+    }
+}
+
+/// Solves A x = b from x (the initial guess) until the residual ||b - A x|| is `tolerance` times
+/// the initial guess's (or 1e-14 ||b||). Relative to the initial residual, not to ||b||: in an
+/// implicit time step b is dominated by the old state's V q^n/dt, and a residual relative to it
+/// would leave an error of tolerance q^n/dt in the balance of the terms that move q, which at a
+/// steady state is far larger than those terms' own error. `who` names the solve in the error
+/// thrown when it breaks down or does not converge in 1000 iterations.
+template <class T>
+BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T>& x, double tolerance,
+                             BiCGStabWork<T>& w, const char* who)
+{
+    using detail::dotAll;
+    const std::size_t n = x.size();
+    for (auto* v : {&w.r, &w.rHat, &w.p, &w.v, &w.s, &w.t, &w.y, &w.z}) v->assign(n, T{});
+    applyStencil(A, x, w.r);
+    for (std::size_t c = 0; c < n; ++c) w.r[c] = b[c] - w.r[c];
+    w.rHat = w.r;
+    const double bNorm = std::sqrt(dotAll(b, b)), scale = bNorm > 0 ? bNorm : 1.0;
+    double residual = std::sqrt(dotAll(w.r, w.r)), rho = 1.0, alpha = 1.0, omega = 1.0;
+    const double goal = std::max(tolerance * residual, 1e-14 * scale);
+    auto fail = [&](const std::string& why) { throw std::runtime_error(std::string(who) + ": BiCGStab " + why); };
+    BiCGStabResult result;
+    constexpr int kMaxIterations = 1000;
+    while (residual > goal) {
+        if (result.iterations == kMaxIterations)
+            fail("did not converge in 1000 iterations (residual " + std::to_string(residual / scale) + ")");
+        const double rhoNext = dotAll(w.rHat, w.r);
+        if (rhoNext == 0.0 || !std::isfinite(rhoNext)) fail("broke down");
+        const double beta = (rhoNext / rho) * (alpha / omega);
+        rho = rhoNext;
+        for (std::size_t c = 0; c < n; ++c) {
+            w.p[c] = w.r[c] + beta * (w.p[c] - omega * w.v[c]);
+            w.y[c] = (1.0 / A.diag[c]) * w.p[c];
+        }
+        applyStencil(A, w.y, w.v);
+        alpha = rho / dotAll(w.rHat, w.v);
+        for (std::size_t c = 0; c < n; ++c) w.s[c] = w.r[c] - alpha * w.v[c];
+        ++result.iterations;
+        if (std::sqrt(dotAll(w.s, w.s)) <= goal) {
+            for (std::size_t c = 0; c < n; ++c) x[c] += alpha * w.y[c];
+            residual = std::sqrt(dotAll(w.s, w.s));
+            break;
+        }
+        for (std::size_t c = 0; c < n; ++c) w.z[c] = (1.0 / A.diag[c]) * w.s[c];
+        applyStencil(A, w.z, w.t);
+        const double tt = dotAll(w.t, w.t);
+        omega = tt > 0.0 ? dotAll(w.t, w.s) / tt : 0.0;
+        if (omega == 0.0) fail("stagnated");
+        for (std::size_t c = 0; c < n; ++c) {
+            x[c] += alpha * w.y[c] + omega * w.z[c];
+            w.r[c] = w.s[c] - omega * w.t[c];
+        }
+        residual = std::sqrt(dotAll(w.r, w.r));
+    }
+    result.residual = residual / scale;
+    return result;
+}
+
+} // namespace pellet::fluid
