@@ -405,10 +405,10 @@ private:
             S.diag[c] = total / volume;
         }
     }
+    /// The predictor's stencil (with eps) and 1/eps, once eps has changed.
     void rebuildViscous()
     {
         buildViscous(mViscousEps, true);
-        buildViscous(mViscousPlain, false);
         mInverseEps.resize(mEps.size());
         for (std::size_t c = 0; c < mEps.size(); ++c) mInverseEps[c] = 1.0 / mEps[c];
     }
@@ -558,7 +558,8 @@ private:
 
     void updateFields(CellFields& fields)
     {
-        rebuildViscous(); // nu_t may have changed
+        buildViscous(mViscousPlain, false); // for div tau, with this step's nu_t
+        if (mInverseEps.size() != mEps.size()) rebuildViscous();
         const std::size_t n = mGrid->size();
         mGradP.resize(n);
         for (std::size_t c = 0; c < n; ++c) mGradP[c] = cellGradient(mP, c);
