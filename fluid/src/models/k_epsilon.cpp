@@ -143,7 +143,7 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
             mA.off[c] = off;
             mB[c] = b;
         }
-        solveBiCGStab(mA, mB, q, 1e-8, mWork, "k-epsilon");
+        solveBiCGStab(mA, mB, q, 1e-5, mWork, "k-epsilon");
     };
     solveField(
         mK, sigmaK, inletK(fluid, t + dt), [&](std::size_t c) { return eOld[c] / kOld[c]; },
