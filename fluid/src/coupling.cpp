@@ -72,6 +72,7 @@ public:
         t.model = mCosts.model;
         t.predictor = mCosts.predictor;
         t.pressure = mCosts.pressure;
+        t.turbulence = mCosts.turbulence;
         t.interpolation = double(mInterpolationTicks) * Profile::secondsPerTick();
         t.predictorEvaluations = mCosts.predictorEvaluations;
         t.pressureIterations = mCosts.pressureIterations;
@@ -430,6 +431,7 @@ private:
         mCosts.model += since(t0);
         mCosts.predictor += mStepReport.predictorSeconds;
         mCosts.pressure += mStepReport.pressureSeconds;
+        mCosts.turbulence += mStepReport.turbulenceSeconds;
         mCosts.predictorEvaluations += std::uint64_t(mStepReport.predictorEvaluations);
         mCosts.pressureIterations += std::uint64_t(std::max(0, mStepReport.iterations));
         if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
@@ -623,7 +625,7 @@ private:
     bool mResample = true;
     std::vector<Vec3> mHeldForce; ///< explicit fluid force by particle id (held between fluid steps)
     struct {
-        double model = 0, exchange = 0, predictor = 0, pressure = 0;
+        double model = 0, exchange = 0, predictor = 0, pressure = 0, turbulence = 0;
         std::uint64_t predictorEvaluations = 0, pressureIterations = 0;
     } mCosts;                              ///< wall seconds of the phases and their work counts
     mutable std::optional<Worker> mWorker; ///< last: its thread stops before the state it uses goes

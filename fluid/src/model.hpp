@@ -54,7 +54,7 @@ struct ModelReport {
     double superficialVelocity = 0.0; ///< at the inlet [m/s]
     int iterations = 0;               ///< linear or nonlinear iterations of the step
     double continuityResidual = 0.0;  ///< max |div(eps u) + d eps/dt| V_c over the inflow [-]
-    double predictorSeconds = 0.0, pressureSeconds = 0.0;
+    double predictorSeconds = 0.0, pressureSeconds = 0.0, turbulenceSeconds = 0.0;
     int predictorSteps = 0, predictorEvaluations = 0,
         predictorLinearIterations = 0; ///< of this step (ARKStep counts are cumulative since the last ReInit)
 };

@@ -211,7 +211,8 @@ void printFluidBench(const pellet::fluid::FluidTimings& t)
                                                      {"filter", t.filter},
                                                      {"exchange", t.exchange},
                                                      {"predictor", t.predictor},
-                                                     {"pressure", t.pressure}};
+                                                     {"pressure", t.pressure},
+                                                     {"turbulence", t.turbulence}};
     for (const auto& [name, s] : phases)
         std::cout << " " << name << "_ms=" << 1e3 * s / steps << " " << name
                   << "_ns_per_cell=" << 1e9 * s / steps / cells << " " << name

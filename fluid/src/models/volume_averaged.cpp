@@ -199,7 +199,11 @@ public:
         t0 = Clock::now();
         report.iterations = project(t + dt, dt, epsOld);
         report.pressureSeconds = since(t0);
-        if (mTurbulence) mTurbulence->advance(fluid, t, dt, mU, mFlux, mEps, epsOld);
+        if (mTurbulence) {
+            t0 = Clock::now();
+            mTurbulence->advance(fluid, t, dt, mU, mFlux, mEps, epsOld);
+            report.turbulenceSeconds = since(t0);
+        }
         report.continuityResidual = continuityResidual(t + dt, dt, epsOld);
         report.superficialVelocity = fluid.superficialVelocity(t + dt);
         report.pressureDrop = pressureDrop();

@@ -13,7 +13,7 @@ namespace pellet::fluid {
 /// Wall seconds of the coupling's phases since the start, and what they worked on.
 struct FluidTimings {
     double deposit = 0, filter = 0, exchange = 0, interpolation = 0;
-    double model = 0, predictor = 0, pressure = 0; ///< the model's whole step, and its two parts
+    double model = 0, predictor = 0, pressure = 0, turbulence = 0; ///< the model's whole step, and its parts
     std::uint64_t fluidSteps = 0, demSteps = 0;
     std::uint64_t predictorEvaluations = 0, pressureIterations = 0; ///< summed over the fluid steps
     std::size_t cells = 0, particles = 0;
