@@ -1,5 +1,7 @@
 #include "multigrid.hpp"
 
+#include "pellet/engine/parallel.hpp"
+
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
@@ -28,22 +30,44 @@ AggregationMultigrid::AggregationMultigrid(const Grid& grid)
         }
     }
     mLevels.push_back(std::move(fine));
+    colour(mLevels.back(), ijk);
     while (mLevels.back().neighbor.size() > kCoarsest) {
         Level coarse;
         std::vector<std::array<int, 3>> coarseIjk;
         std::vector<std::int32_t> parent;
         coarsen(mLevels.back(), ijk, coarse, coarseIjk, parent);
         if (coarse.neighbor.size() == mLevels.back().neighbor.size()) break; // nothing left to merge
+        // The children of each coarse cell in ascending order, for a restriction in parallel.
+        coarse.childStart.assign(coarseIjk.size() + 1, 0);
+        for (const auto P : parent) ++coarse.childStart[std::size_t(P) + 1];
+        for (std::size_t p = 0; p < coarseIjk.size(); ++p) coarse.childStart[p + 1] += coarse.childStart[p];
+        coarse.children.resize(parent.size());
+        std::vector<std::uint32_t> next(coarse.childStart.begin(), coarse.childStart.end() - 1);
+        for (std::size_t c = 0; c < parent.size(); ++c)
+            coarse.children[next[std::size_t(parent[c])]++] = std::uint32_t(c);
         mLevels.back().parent = std::move(parent);
-        mLevels.push_back(std::move(coarse));
         ijk = std::move(coarseIjk);
+        mLevels.push_back(std::move(coarse));
+        colour(mLevels.back(), ijk);
     }
     for (auto& L : mLevels) {
         const std::size_t m = L.neighbor.size();
         L.coupling.assign(m, {});
         L.diag.assign(m, 0.0), L.inverseDiag.assign(m, 0.0);
-        L.r.assign(m, 0.0), L.z.assign(m, 0.0);
+        L.r.assign(m, 0.0), L.z.assign(m, 0.0), L.residual.assign(m, 0.0);
     }
+}
+
+void AggregationMultigrid::colour(Level& L, const std::vector<std::array<int, 3>>& ijk)
+{
+    const std::size_t n = L.neighbor.size();
+    auto parity = [&](std::size_t c) { return std::size_t((ijk[c][0] + ijk[c][1] + ijk[c][2]) & 1); };
+    for (std::size_t c = 0; c < n; ++c)
+        for (std::size_t f = 0; f < 6; ++f) {
+            const auto m = std::size_t(L.neighbor[c][f]);
+            if (m != c && parity(m) == parity(c)) return; // an odd periodic extent: no colouring
+        }
+    for (std::size_t c = 0; c < n; ++c) L.colour[parity(c)].push_back(std::uint32_t(c));
 }
 
 void AggregationMultigrid::coarsen(const Level& fine, const std::vector<std::array<int, 3>>& ijk, Level& coarse,
@@ -147,15 +171,25 @@ void AggregationMultigrid::solveCoarsest()
     }
 }
 
+void AggregationMultigrid::relax(Level& L, std::size_t c)
+{
+    double s = L.r[c];
+    for (std::size_t f = 0; f < 6; ++f) s += L.coupling[c][f] * L.z[std::size_t(L.neighbor[c][f])];
+    // The "no neighbour" entries point at c itself with a zero coupling.
+    L.z[c] = s * L.inverseDiag[c];
+}
+
 void AggregationMultigrid::sweep(Level& L, bool forward)
 {
     const std::size_t n = L.size();
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::size_t c = forward ? k : n - 1 - k;
-        double s = L.r[c];
-        for (std::size_t f = 0; f < 6; ++f) s += L.coupling[c][f] * L.z[std::size_t(L.neighbor[c][f])];
-        // The "no neighbour" entries point at c itself with a zero coupling.
-        L.z[c] = s * L.inverseDiag[c];
+    if (L.colour[0].empty() && L.colour[1].empty()) {
+        for (std::size_t k = 0; k < n; ++k) relax(L, forward ? k : n - 1 - k);
+        return;
+    }
+    for (const std::size_t colour : {forward ? 0u : 1u, forward ? 1u : 0u}) {
+        const auto& cells = L.colour[colour];
+        forEachIndex(
+            cells.size(), [&](std::size_t k) { relax(L, cells[k]); }, kLightInlineMax);
     }
 }
 
@@ -169,14 +203,25 @@ void AggregationMultigrid::cycle(std::size_t l)
     std::fill(L.z.begin(), L.z.end(), 0.0);
     sweep(L, true);
     Level& C = mLevels[l + 1];
-    std::fill(C.r.begin(), C.r.end(), 0.0);
-    for (std::size_t c = 0; c < L.size(); ++c) {
-        double s = L.r[c] - L.diag[c] * L.z[c];
-        for (std::size_t f = 0; f < 6; ++f) s += L.coupling[c][f] * L.z[std::size_t(L.neighbor[c][f])];
-        C.r[std::size_t(L.parent[c])] += s;
-    }
+    forEachIndex(
+        L.size(),
+        [&](std::size_t c) {
+            double s = L.r[c] - L.diag[c] * L.z[c];
+            for (std::size_t f = 0; f < 6; ++f) s += L.coupling[c][f] * L.z[std::size_t(L.neighbor[c][f])];
+            L.residual[c] = s;
+        },
+        kLightInlineMax);
+    forEachIndex(
+        C.size(),
+        [&](std::size_t p) {
+            double s = 0.0;
+            for (auto k = C.childStart[p]; k < C.childStart[p + 1]; ++k) s += L.residual[C.children[k]];
+            C.r[p] = s;
+        },
+        kLightInlineMax);
     cycle(l + 1);
-    for (std::size_t c = 0; c < L.size(); ++c) L.z[c] += C.z[std::size_t(L.parent[c])];
+    forEachIndex(
+        L.size(), [&](std::size_t c) { L.z[c] += C.z[std::size_t(L.parent[c])]; }, kLightInlineMax);
     sweep(L, false);
 }
 

@@ -5,9 +5,11 @@
 // 2 x 2 x 2 block of the finer level's lattice, so its Galerkin operator R A R^T (R sums a
 // block, P = R^T repeats the block's value) is again a 7-point matrix, built by summing the
 // fine couplings that cross blocks. The topology is built once per grid; the coefficients once
-// per fluid step, since eps changes them. Smoother: one forward Gauss-Seidel sweep before the
-// coarse correction and one backward after, which keeps the cycle symmetric, as PCG needs;
-// the coarsest level (at most a few hundred cells) is solved by a dense Cholesky factor.
+// per fluid step, since eps changes them. Smoother: one red-black Gauss-Seidel sweep (cells
+// coloured by the parity of i + j + k, so that each colour's updates are independent and run
+// in parallel, the same bits on any number of threads) before the coarse correction, red then
+// black, and one after, black then red, which keeps the cycle symmetric, as PCG needs; the
+// coarsest level (at most a few hundred cells) is solved by a dense Cholesky factor.
 #include "pellet/fluid/grid.hpp"
 
 #include <array>
@@ -33,14 +35,18 @@ private:
         std::vector<std::array<std::int32_t, 6>> neighbor; ///< -1: none
         std::vector<std::array<double, 6>> coupling;
         std::vector<double> diag, inverseDiag;
-        std::vector<std::int32_t> parent; ///< the coarser level's cell (not on the coarsest)
-        std::vector<double> r, z;
+        std::vector<std::int32_t> parent;                 ///< the coarser level's cell (not on the coarsest)
+        std::vector<std::uint32_t> childStart, children;  ///< the finer level's cells of each (CSR)
+        std::array<std::vector<std::uint32_t>, 2> colour; ///< red and black cells; empty: lexicographic
+        std::vector<double> r, z, residual;
         std::size_t size() const { return diag.size(); }
     };
     void coarsen(const Level& fine, const std::vector<std::array<int, 3>>& ijk, Level& coarse,
                  std::vector<std::array<int, 3>>& coarseIjk, std::vector<std::int32_t>& parent);
     void cycle(std::size_t level);
     void sweep(Level& L, bool forward);
+    void relax(Level& L, std::size_t c);
+    static void colour(Level& L, const std::vector<std::array<int, 3>>& ijk);
     void factorCoarsest();
     void solveCoarsest();
 

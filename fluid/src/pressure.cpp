@@ -2,6 +2,8 @@
 
 #include "fast_reductions.hpp"
 
+#include "pellet/engine/parallel.hpp"
+
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
 #include <sunlinsol/sunlinsol_pcg.h>
@@ -103,12 +105,16 @@ int PressureEquation::times(void* self, void* vv, void* zz)
     auto& m = *static_cast<PressureEquation*>(self);
     const double* x = N_VGetArrayPointer(static_cast<N_Vector>(vv));
     double* y = N_VGetArrayPointer(static_cast<N_Vector>(zz));
-    for (std::size_t c = 0; c < m.mGrid.size(); ++c) {
-        double s = m.mDiag[c] * x[c];
-        for (int f = 0; f < 6; ++f)
-            if (const auto nb = m.mGrid.neighbors(c)[std::size_t(f)]; nb >= 0) s -= m.mCoef[c][std::size_t(f)] * x[nb];
-        y[c] = s;
-    }
+    forEachIndex(
+        m.mGrid.size(),
+        [&](std::size_t c) {
+            double s = m.mDiag[c] * x[c];
+            for (int f = 0; f < 6; ++f)
+                if (const auto nb = m.mGrid.neighbors(c)[std::size_t(f)]; nb >= 0)
+                    s -= m.mCoef[c][std::size_t(f)] * x[nb];
+            y[c] = s;
+        },
+        kLightInlineMax);
     return 0;
 }
 

@@ -4,6 +4,7 @@
 // and its solution by BiCGStab (van der Vorst 1992) right-preconditioned by the diagonal. The
 // implicit-Euler steps of momentum and of k-epsilon build such systems: upwind advection makes
 // them non-symmetric, so PCG does not apply.
+#include "pellet/engine/parallel.hpp"
 #include "pellet/engine/vec3.hpp"
 #include "pellet/fluid/grid.hpp"
 
@@ -61,17 +62,14 @@ namespace detail {
 inline double dotOf(double a, double b) { return a * b; }
 inline double dotOf(const Vec3& a, const Vec3& b) { return dot(a, b); }
 
+/// In a tree fixed by the size alone: the same bits on any number of threads.
 template <class T> double dotAll(const std::vector<T>& a, const std::vector<T>& b)
 {
-    // Four partial sums: one running total would make every addition wait for the last.
-    double s[4] = {0, 0, 0, 0};
-    const std::size_t n = a.size();
-    std::size_t c = 0;
-    for (; c + 4 <= n; c += 4)
-        for (std::size_t k = 0; k < 4; ++k) s[k] += dotOf(a[c + k], b[c + k]);
-    for (; c < n; ++c) s[0] += dotOf(a[c], b[c]);
-    return (s[0] + s[1]) + (s[2] + s[3]);
+    return deterministicSum<double>(a.size(), [&](std::size_t c) { return dotOf(a[c], b[c]); });
 }
+
+/// f(c) for every cell, in parallel (each writes its own entries).
+template <class F> void forCells(std::size_t n, F&& f) { forEachIndex(n, f, kLightInlineMax); }
 } // namespace detail
 
 /// Work vectors of the solver, kept between calls.
@@ -86,11 +84,11 @@ struct BiCGStabResult {
 
 template <class T> void applyStencil(const StencilMatrix& A, const std::vector<T>& x, std::vector<T>& y)
 {
-    for (std::size_t c = 0; c < x.size(); ++c) {
+    detail::forCells(x.size(), [&](std::size_t c) {
         T s = A.diag[c] * x[c];
         for (std::size_t f = 0; f < 6; ++f) s += A.off[c][f] * x[A.neighbor[c][f]];
         y[c] = s;
-    }
+    });
 }
 
 /// Solves A x = b from x (the initial guess) until the residual ||b - A x|| is `tolerance` times
@@ -103,11 +101,11 @@ template <class T>
 BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T>& x, double tolerance,
                              BiCGStabWork<T>& w, const char* who)
 {
-    using detail::dotAll;
+    using detail::dotAll, detail::forCells;
     const std::size_t n = x.size();
     for (auto* v : {&w.r, &w.rHat, &w.p, &w.v, &w.s, &w.t, &w.y, &w.z}) v->assign(n, T{});
     applyStencil(A, x, w.r);
-    for (std::size_t c = 0; c < n; ++c) w.r[c] = b[c] - w.r[c];
+    forCells(n, [&](std::size_t c) { w.r[c] = b[c] - w.r[c]; });
     w.rHat = w.r;
     const double bNorm = std::sqrt(dotAll(b, b)), scale = bNorm > 0 ? bNorm : 1.0;
     double residual = std::sqrt(dotAll(w.r, w.r)), rho = 1.0, alpha = 1.0, omega = 1.0;
@@ -122,28 +120,28 @@ BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, st
         if (rhoNext == 0.0 || !std::isfinite(rhoNext)) fail("broke down");
         const double beta = (rhoNext / rho) * (alpha / omega);
         rho = rhoNext;
-        for (std::size_t c = 0; c < n; ++c) {
+        forCells(n, [&](std::size_t c) {
             w.p[c] = w.r[c] + beta * (w.p[c] - omega * w.v[c]);
             w.y[c] = (1.0 / A.diag[c]) * w.p[c];
-        }
+        });
         applyStencil(A, w.y, w.v);
         alpha = rho / dotAll(w.rHat, w.v);
-        for (std::size_t c = 0; c < n; ++c) w.s[c] = w.r[c] - alpha * w.v[c];
+        forCells(n, [&](std::size_t c) { w.s[c] = w.r[c] - alpha * w.v[c]; });
         ++result.iterations;
         if (std::sqrt(dotAll(w.s, w.s)) <= goal) {
-            for (std::size_t c = 0; c < n; ++c) x[c] += alpha * w.y[c];
+            forCells(n, [&](std::size_t c) { x[c] += alpha * w.y[c]; });
             residual = std::sqrt(dotAll(w.s, w.s));
             break;
         }
-        for (std::size_t c = 0; c < n; ++c) w.z[c] = (1.0 / A.diag[c]) * w.s[c];
+        forCells(n, [&](std::size_t c) { w.z[c] = (1.0 / A.diag[c]) * w.s[c]; });
         applyStencil(A, w.z, w.t);
         const double tt = dotAll(w.t, w.t);
         omega = tt > 0.0 ? dotAll(w.t, w.s) / tt : 0.0;
         if (omega == 0.0) fail("stagnated");
-        for (std::size_t c = 0; c < n; ++c) {
+        forCells(n, [&](std::size_t c) {
             x[c] += alpha * w.y[c] + omega * w.z[c];
             w.r[c] = w.s[c] - omega * w.t[c];
-        }
+        });
         residual = std::sqrt(dotAll(w.r, w.r));
     }
     result.residual = residual / scale;

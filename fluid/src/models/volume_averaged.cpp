@@ -14,6 +14,8 @@
 #include "implicit_momentum.hpp"
 #include "k_epsilon.hpp"
 
+#include "pellet/engine/parallel.hpp"
+
 #include <arkode/arkode_arkstep.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
@@ -33,6 +35,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// f(c) for every cell, in parallel: each call writes only cell c's entries.
+template <class F> void forCells(std::size_t n, F&& f) { forEachIndex(n, f, kLightInlineMax); }
 
 void check(int flag, const char* what)
 {
@@ -266,9 +271,10 @@ private:
         const std::size_t n = mGrid->size();
         const double rho = mFluid.density;
         mSource.resize(n);
-        for (std::size_t c = 0; c < n; ++c)
+        forCells(n, [&](std::size_t c) {
             mSource[c] = mEps[c] * mFluid.gravity - (mEps[c] / rho) * mGradP[c] -
                          (1.0 / (rho * mGrid->openVolume(c))) * mDrag[c];
+        });
         const MomentumStep step{*mGrid,
                                 mEps,
                                 mFlux,
@@ -292,7 +298,7 @@ private:
         const std::size_t n = g.size();
         const double rho = mFluid.density;
         auto u = [&](std::size_t c) { return Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]} * (1.0 / mEps[c]); };
-        for (std::size_t c = 0; c < n; ++c) {
+        forCells(n, [&](std::size_t c) {
             Vec3 r =
                 mEps[c] * mFluid.gravity - (mEps[c] / rho) * mGradP[c] - (1.0 / (rho * g.openVolume(c))) * mDrag[c];
             // Upwind advection with the last projected face fluxes (volume fluxes of eps u).
@@ -312,7 +318,7 @@ private:
             }
             r -= (1.0 / g.openVolume(c)) * adv;
             for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = r[d];
-        }
+        });
     }
 
     // --- momentum: implicit part (viscous, no slip at walls, inflow Dirichlet) ----------
@@ -387,7 +393,7 @@ private:
         S.neighbor.assign(n, {});
         S.diag.assign(n, 0.0);
         S.inlet.assign(n, 0.0);
-        for (std::size_t c = 0; c < n; ++c) {
+        forCells(n, [&](std::size_t c) {
             const double volume = g.openVolume(c);
             double total = 0.0;
             for (std::size_t f = 0; f < 6; ++f) {
@@ -407,7 +413,7 @@ private:
             }
             if (g.wallArea(c) > 0.0) total += wallConductance(c, nu) * ec * g.wallArea(c);
             S.diag[c] = total / volume;
-        }
+        });
     }
     /// The predictor's stencil (with eps) and 1/eps, once eps has changed.
     void rebuildViscous()
@@ -421,15 +427,16 @@ private:
     {
         const std::size_t n = mGrid->size();
         mVelocityScratch.resize(n);
-        for (std::size_t c = 0; c < n; ++c)
+        forCells(n, [&](std::size_t c) {
             mVelocityScratch[c] = mInverseEps[c] * Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]};
+        });
         const double inflow = mFluid.superficialVelocity(t);
-        for (std::size_t c = 0; c < n; ++c) {
+        forCells(n, [&](std::size_t c) {
             Vec3 sum = -S.diag[c] * mVelocityScratch[c];
             sum.z += S.inlet[c] * inflow * mInverseEps[c];
             for (std::size_t f = 0; f < 6; ++f) sum += S.face[c][f] * mVelocityScratch[S.neighbor[c][f]];
             for (int d = 0; d < 3; ++d) dy[3 * c + std::size_t(d)] = sum[d];
-        }
+        });
     }
 
     /// Jacobi preconditioner of I - gamma J for the viscous part: the diagonal of J is
@@ -488,7 +495,7 @@ private:
         const Grid& g = *mGrid;
         const std::size_t n = g.size();
         const double h = g.cellSize(), rho = mFluid.density;
-        for (std::size_t c = 0; c < n; ++c)
+        forCells(n, [&](std::size_t c) {
             for (int d = 0; d < 3; ++d) {
                 const auto nb = g.neighbors(c)[std::size_t(2 * d + 1)];
                 if (nb >= 0) {
@@ -503,10 +510,11 @@ private:
                     mFlux[c][std::size_t(d)] = 0.0;
                 }
             }
+        });
         std::vector<double> b(n), phiv;
-        for (std::size_t c = 0; c < n; ++c) b[c] = (rho / dt) * divergence(c, t, dt, epsOld);
+        forCells(n, [&](std::size_t c) { b[c] = (rho / dt) * divergence(c, t, dt, epsOld); });
         const int iterations = mPressure->solve(b, phiv, mSettings.pressureTolerance);
-        for (std::size_t c = 0; c < n; ++c) {
+        forCells(n, [&](std::size_t c) {
             for (int d = 0; d < 3; ++d) {
                 const auto nb = g.neighbors(c)[std::size_t(2 * d + 1)];
                 if (nb >= 0)
@@ -515,9 +523,9 @@ private:
                 else if (d == 2 && topLayer(c))
                     mFlux[c][2] -= (dt / rho) * mPressure->outletCoefficient(c) * (0.0 - phiv[c]);
             }
-        }
-        for (std::size_t c = 0; c < n; ++c) mU[c] -= (dt / rho) * cellGradient(phiv, c);
-        for (std::size_t c = 0; c < n; ++c) mP[c] += phiv[c];
+        });
+        forCells(n, [&](std::size_t c) { mU[c] -= (dt / rho) * cellGradient(phiv, c); });
+        forCells(n, [&](std::size_t c) { mP[c] += phiv[c]; });
         return iterations;
     }
 
@@ -566,21 +574,23 @@ private:
         if (mInverseEps.size() != mEps.size()) rebuildViscous();
         const std::size_t n = mGrid->size();
         mGradP.resize(n);
-        for (std::size_t c = 0; c < n; ++c) mGradP[c] = cellGradient(mP, c);
+        forCells(n, [&](std::size_t c) { mGradP[c] = cellGradient(mP, c); });
         fields.velocity = mU;
         fields.pressureGradient = mGradP;
         // div tau = mu lap u, from the same stencil without eps.
         std::vector<double> y(3 * n), lap(3 * n);
-        for (std::size_t c = 0; c < n; ++c)
+        forCells(n, [&](std::size_t c) {
             for (int d = 0; d < 3; ++d) y[3 * c + std::size_t(d)] = mEps[c] * mU[c][d];
+        });
         viscousPart(mTime, y.data(), lap.data(), mViscousPlain);
         if (mTurbulence) {
             fields.turbulentKineticEnergy = mTurbulence->k();
             fields.dissipationRate = mTurbulence->epsilon();
         }
         fields.viscousStress.resize(n);
-        for (std::size_t c = 0; c < n; ++c)
+        forCells(n, [&](std::size_t c) {
             fields.viscousStress[c] = mFluid.density * Vec3{lap[3 * c], lap[3 * c + 1], lap[3 * c + 2]};
+        });
     }
 
     VolumeAveragedSettings mSettings;
