@@ -103,7 +103,8 @@ BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, st
 {
     using detail::dotAll, detail::forCells;
     const std::size_t n = x.size();
-    for (auto* v : {&w.r, &w.rHat, &w.p, &w.v, &w.s, &w.t, &w.y, &w.z}) v->assign(n, T{});
+    for (auto* v : {&w.r, &w.rHat, &w.s, &w.t, &w.y, &w.z}) v->resize(n); // written before read
+    w.p.assign(n, T{}), w.v.assign(n, T{});
     applyStencil(A, x, w.r);
     forCells(n, [&](std::size_t c) { w.r[c] = b[c] - w.r[c]; });
     w.rHat = w.r;
