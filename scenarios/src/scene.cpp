@@ -3,6 +3,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -131,12 +132,26 @@ double number(const toml::node& n, const Where& w, const ParamSpec& p)
     fail(w, n.source(), p.key, "expected a number");
 }
 
+/// The shortest text that reads back as v (0.5000001 stays 0.5000001).
+std::string exactText(double v)
+{
+    char buffer[32];
+    const auto end = std::to_chars(buffer, buffer + sizeof buffer, v).ptr;
+    return std::string(buffer, end);
+}
+
+void checkFinite(double v, const toml::node& n, const Where& w, const ParamSpec& p)
+{
+    if (!std::isfinite(v)) fail(w, n.source(), p.key, "value " + exactText(v) + " is not a finite number");
+}
+
 void checkRange(double v, const toml::node& n, const Where& w, const ParamSpec& p)
 {
+    checkFinite(v, n, w, p); // an unbounded range is still one of finite numbers
     const bool below = p.minExclusive ? !(v > p.min) : !(v >= p.min);
-    if (std::isnan(v) || below || v > p.max) {
+    if (below || v > p.max) {
         std::ostringstream s;
-        s << "value " << v << " is out of range; allowed: " << allowedRange(p);
+        s << "value " << exactText(v) << " is out of range; allowed: " << allowedRange(p);
         if (!p.unit.empty() && p.unit != "-") s << " " << p.unit;
         fail(w, n.source(), p.key, s.str());
     }
@@ -176,7 +191,10 @@ ParamValue convert(const toml::node& n, const Where& w, const ParamSpec& p)
         auto* a = n.as_array();
         if (!a || a->size() != 3) fail(w, n.source(), p.key, "expected an array of 3 numbers [x, y, z]");
         Vec3 v;
-        for (int k = 0; k < 3; ++k) v[k] = number((*a)[std::size_t(k)], w, p);
+        for (int k = 0; k < 3; ++k) {
+            v[k] = number((*a)[std::size_t(k)], w, p);
+            checkFinite(v[k], (*a)[std::size_t(k)], w, p);
+        }
         return v;
     }
     case ParamType::RealList: {
@@ -595,6 +613,24 @@ void prepareScene(Scene& scene, bool restarting, bool setupOthers)
     } else {
         w.settings.dt = automaticTimeStep(scene.scales, scene.policy);
     }
+    // A step that is not a positive finite number, or a stage of more steps than a counter
+    // holds, comes from extreme inputs (an impact speed of 1e-300 m/s gives dt = 0).
+    if (!(w.settings.dt > 0.0) || !std::isfinite(w.settings.dt)) {
+        std::ostringstream s;
+        s << file << ": [time]: the time step is " << w.settings.dt << " s ("
+          << (scene.requestedDt ? "key 'dt'" : "automatic, from keys 'rayleigh_fraction', 'steps_per_contact' and "
+                                               "'impact_speed' with the materials")
+          << "); it must be a positive finite number";
+        throw SceneError(s.str());
+    }
+    for (std::size_t k = 0; k < scene.stages.size(); ++k)
+        if (!(scene.stages[k].duration / w.settings.dt < 1e15)) {
+            std::ostringstream s;
+            s << file << ": [[stage]] #" << k + 1 << ": key 'duration': " << scene.stages[k].duration << " s is "
+              << scene.stages[k].duration / w.settings.dt << " steps of " << w.settings.dt
+              << " s; at most 1e15 steps a stage";
+            throw SceneError(s.str());
+        }
 
     if (!setupOthers) return;
     for (std::size_t k = 0; k < w.plugins.size(); ++k)
