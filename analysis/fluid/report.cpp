@@ -186,23 +186,34 @@ int main(int argc, char** argv)
        << "The reference case with `model = \"volume_averaged\"` (settle 1 s, ramp 0.8 s), held 4 s; H and\n"
        << "dp averaged over the last 3 s, sd as above; `overlap = true` in every row. Cells of d/2 or d;\n"
        << "predictor: ARKStep's steps chosen by its error control (the model's defaults, order 3,\n"
-       << "relative tolerance 1e-4) or one fixed step of the order-2 method per fluid step\n"
-       << "(`predictor_steps = 1`, `order = 2`); the pressure equation's PCG tolerance; k: DEM steps\n"
-       << "per fluid step. The last row repeats the one before with another insertion seed. 'x real\n"
+       << "relative tolerance 1e-4), one fixed step of the order-2 method per fluid step\n"
+       << "(`predictor_steps = 1`, `order = 2`) or one backward-Euler step (`predictor = \"implicit_euler\"`);\n"
+       << "the pressure equation's PCG tolerance and preconditioner (two levels, or multigrid: mg); k: DEM\n"
+       << "steps per fluid step. The last ARK row repeats the one before with another insertion seed. 'x real\n"
        << "time': simulated over wall seconds of this report's run (all cores; the recorded speeds are\n"
        << "in analysis/bench/results/).\n\n"
        << "| cells | predictor | pressure tolerance | k | seed | H [cm] | sd [cm] | dp A / W' | x real time |\n"
        << "|---|---|---|---|---|---|---|---|---|\n";
+    enum class Predictor { Adaptive, Fixed, ImplicitEuler };
     struct Solver {
         double cell;
-        bool fixedStep;
+        Predictor predictor;
         double pressureTolerance;
         int k;
         long seed;
+        bool multigrid = false;
     };
-    for (const Solver& so : {Solver{2.94e-3, false, 1e-9, 50, 20261212}, Solver{2.94e-3, true, 1e-6, 50, 20261212},
-                             Solver{5.88e-3, false, 1e-9, 50, 20261212}, Solver{5.88e-3, true, 1e-6, 50, 20261212},
-                             Solver{5.88e-3, true, 1e-6, 100, 20261212}, Solver{5.88e-3, true, 1e-6, 100, 7}}) {
+    const double half = 2.94e-3, whole = 5.88e-3;
+    for (const Solver& so : {Solver{half, Predictor::Adaptive, 1e-9, 50, 20261212},
+                             Solver{half, Predictor::Fixed, 1e-6, 50, 20261212},
+                             Solver{half, Predictor::ImplicitEuler, 1e-6, 50, 20261212, true},
+                             Solver{whole, Predictor::Adaptive, 1e-9, 50, 20261212},
+                             Solver{whole, Predictor::Fixed, 1e-6, 50, 20261212},
+                             Solver{whole, Predictor::Fixed, 1e-6, 100, 20261212},
+                             Solver{whole, Predictor::Fixed, 1e-6, 100, 7},
+                             Solver{whole, Predictor::ImplicitEuler, 1e-6, 100, 20261212},
+                             Solver{whole, Predictor::ImplicitEuler, 1e-6, 200, 20261212},
+                             Solver{whole, Predictor::ImplicitEuler, 1e-6, 400, 20261212}}) {
         BedVariant v;
         v.model = "volume_averaged";
         v.forceUpdate = "fluid_step";
@@ -212,14 +223,19 @@ int main(int argc, char** argv)
         v.seed = so.seed;
         v.settle = 1.0, v.ramp = 0.8, v.hold = 4.0, v.averageOver = 3.0;
         v.fluidKeys = {{"pressure_tolerance", number(so.pressureTolerance)}};
-        if (so.fixedStep) v.fluidKeys.insert(v.fluidKeys.end(), {{"predictor_steps", "1"}, {"order", "2"}});
+        if (so.predictor == Predictor::Fixed)
+            v.fluidKeys.insert(v.fluidKeys.end(), {{"predictor_steps", "1"}, {"order", "2"}});
+        if (so.predictor == Predictor::ImplicitEuler) v.fluidKeys.push_back({"predictor", "\"implicit_euler\""});
+        if (so.multigrid) v.fluidKeys.push_back({"pressure_preconditioner", "\"multigrid\""});
         const BedResult r = runBed(v);
-        md << std::setprecision(3) << "| " << (so.cell < 4e-3 ? "d/2" : "d") << " | "
-           << (so.fixedStep ? "1 fixed step, order 2" : "adaptive, order 3") << " | " << so.pressureTolerance << " | "
-           << so.k << " | " << so.seed << " | " << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100
-           << " | " << r.heightSpread * 100 << " | " << r.pressureRatio << " | " << r.simulated / r.wallSeconds
-           << " |\n";
-        std::cerr << "volume_averaged " << so.cell << " " << so.fixedStep << " " << so.k << ": H " << r.height << "\n";
+        const char* predictor = so.predictor == Predictor::Adaptive ? "adaptive, order 3"
+                                : so.predictor == Predictor::Fixed  ? "1 fixed step, order 2"
+                                                                    : "implicit Euler";
+        md << std::setprecision(3) << "| " << (so.cell < 4e-3 ? "d/2" : "d") << " | " << predictor << " | "
+           << so.pressureTolerance << (so.multigrid ? " (mg)" : "") << " | " << so.k << " | " << so.seed << " | "
+           << (r.completed ? "" : "failed: " + r.failure + " ") << r.height * 100 << " | " << r.heightSpread * 100
+           << " | " << r.pressureRatio << " | " << r.simulated / r.wallSeconds << " |\n";
+        std::cerr << "volume_averaged " << so.cell << " " << predictor << " " << so.k << ": H " << r.height << "\n";
     }
     std::ofstream out(argv[1]);
     out << md.str();
