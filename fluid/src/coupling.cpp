@@ -116,8 +116,8 @@ public:
         if (mSettings.voids.scheme == VoidScheme::CfdemBigParticle && w.settings.periodic.any())
             throw SetupError("[fluid] void_fraction: \"cfdem_big_particle\" does not wrap a periodic box");
         if (mFluid.formulation == FluidProperties::Formulation::B && !mModel->solvesModelB())
-            throw SetupError("[fluid] model_type: \"B\" is in the plug model only so far (model = \"" + mModel->name() +
-                             "\" solves model A)");
+            throw SetupError("[fluid] model_type: \"B\" is in the plug and volume_averaged models only (model = \"" +
+                             mModel->name() + "\" solves model A)");
         if (mSettings.implicitSlipExchange && (mModel->layered() || !mModel->usesDragCoefficient()))
             throw SetupError("[fluid] exchange: \"implicit_slip\" needs model = \"volume_averaged\" with "
                              "implicit_drag = true (the fluid's drag is then all implicit)");

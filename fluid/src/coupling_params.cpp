@@ -78,8 +78,8 @@ std::vector<ParamSpec> couplingParams()
         intParam("coupling_interval", "DEM steps per fluid step", 50, 1, 100000),
         stringParam("model_type",
                     "\"A\": the fluid feels -eps grad p, the particles -V_p grad p; \"B\": the fluid -grad p, the "
-                    "particles the Archimedes force and the drag over eps (CFDEM's model types; B in the plug model "
-                    "only)",
+                    "particles the Archimedes force and the drag over eps (CFDEM's model types; B in the plug and "
+                    "volume_averaged models)",
                     "A", {"A", "B"}),
         stringParam("sampling",
                     "how the particles sample the cells: \"trilinear\" interpolation, or \"centre_cell\", the cell "

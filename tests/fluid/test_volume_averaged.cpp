@@ -320,6 +320,7 @@ accept_large_dt = true
 [[stage]]
 duration = 0.1
 )";
+        if (extra.find("filter_length") != std::string::npos) text.replace(text.find("filter_length = 4e-3\n"), 21, "");
         text.replace(text.find("coupling_interval"), 0,
                      std::string("implicit_drag = ") + (implicit ? "true\n" : "false\n") + "exchange = \"" + exchange +
                          "\"\n" + extra);
@@ -337,6 +338,7 @@ duration = 0.1
     EXPECT_LT(iterations, 0.5 * iterationsExplicit);
     const double dpEuler = run(true, "particle_drag", "predictor = \"implicit_euler\"\n").first;
     EXPECT_NEAR(dpEuler, dp, 1e-3 * dp) << "the implicit-Euler predictor";
+
     std::cout << "dp " << dp << " Pa (explicit " << dpExplicit << ", Ergun " << ergun << "), GMRES iterations "
               << iterations << " (explicit " << iterationsExplicit << ")\n";
     // CFDEM's exchange, the fluid's drag -K_c (u - Us_c) all implicit (here Us = 0), is the drag
@@ -348,14 +350,29 @@ duration = 0.1
     const double dpCell = run(true, "particle_drag", oneCell).first;
     const double dpCellSlip = run(true, "implicit_slip", oneCell).first;
     EXPECT_NEAR(dpCellSlip, dpCell, 5e-3 * dpCell);
+    // Model B: the fluid feels -grad p and the drag over eps, in model A -eps grad p and the
+    // drag: the same gradient, -f_A / eps, through a frozen bed of uniform eps (Zhou et al. 2010,
+    // J. Fluid Mech. 661, 482: the models differ where the particles' pressure-gradient force
+    // does), here with the filter as wide as the box. Where eps varies from cell to cell the
+    // two discretisations differ by the Rhie-Chow term's weight (printed: 0.6 % with the 4 mm
+    // filter, 2 % with one cell per particle).
+    const std::string wide = "filter_length = 0.05\n";
+    const double dpWide = run(true, "particle_drag", wide).first;
+    const double dpWideB = run(true, "particle_drag", wide + "model_type = \"B\"\n").first;
+    EXPECT_NEAR(dpWideB, dpWide, 5e-3 * dpWide) << "model B"; // measured 0.2 %
+    const double dpCellB =
+        run(true, "particle_drag", oneCell + "model_type = \"B\"\n" + "predictor = \"implicit_euler\"\n").first;
     std::cout << "one cell per particle: dp " << dpCell << " Pa, with exchange = implicit_slip " << dpCellSlip
-              << " Pa; filtered and interpolated, implicit_slip: " << run(true, "implicit_slip").first << " Pa\n";
+              << " Pa, in model B " << dpCellB
+              << " Pa; filtered and interpolated, implicit_slip: " << run(true, "implicit_slip").first
+              << " Pa, model B: " << run(true, "particle_drag", "model_type = \"B\"\n").first << " Pa\n";
 }
 
-TEST(VolumeAveraged, TheImplicitSlipExchangeNeedsTheImplicitDragAndModelBThePlugModel)
+TEST(VolumeAveraged, TheImplicitSlipExchangeNeedsTheImplicitDragAndModelBAModelThatSolvesIt)
 {
-    for (const auto& [key, expected] : {std::pair{"exchange = \"implicit_slip\"", "implicit_drag = true"},
-                                        std::pair{"model_type = \"B\"", "plug model only"}}) {
+    for (const auto& [key, expected] :
+         {std::pair{"exchange = \"implicit_slip\"", "implicit_drag = true"},
+          std::pair{"model_type = \"B\"", "plug and volume_averaged models only (model = \"axial\""}}) {
         std::string text = test::kGlassInContact + R"(
 [[insert]]
 type = "random"
@@ -376,6 +393,8 @@ cell_size = 1e-3
 duration = 1e-3
 )";
         text.replace(text.find("cell_size"), 0, std::string(key) + "\n");
+        if (std::string(key).find("model_type") != std::string::npos)
+            text.replace(text.find("\"volume_averaged\""), 17, "\"axial\"");
         Scene s = loadSceneText(text, "refused.toml", builtinRegistry());
         try {
             prepareScene(s, false);

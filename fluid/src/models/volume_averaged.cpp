@@ -7,6 +7,9 @@
 //   sum_f (a_f h eps_f) (phi_n - phi_c) = (rho/dt) [sum_f F*_f + V_c (eps' - eps)/dt]
 // with SUNDIALS PCG, corrects the face fluxes exactly and the cell velocities with the cell
 // gradient, and p += phi. Inlet: uniform superficial velocity; outlet: p = 0; walls: no slip.
+// Model B (model_type = "B"): -(1/rho) grad p + g instead of -(eps/rho) grad p + eps g (the
+// particles then feel the drag and Archimedes' force only), so the projection's coefficients
+// lose their eps: a_f h (phi_n - phi_c), and u -= (dt / (rho eps)) grad phi.
 #include "../fast_reductions.hpp"
 #include "../model.hpp"
 #include "../pressure.hpp"
@@ -60,6 +63,7 @@ public:
         SUNContext_Free(&mCtx);
     }
     std::string name() const override { return "volume_averaged"; }
+    bool solvesModelB() const override { return true; }
     bool usesDragCoefficient() const override { return mSettings.implicitDrag; }
 
     void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
@@ -80,7 +84,7 @@ public:
         mPressure = std::make_unique<PressureEquation>(grid, mSettings.multigridPressure
                                                                  ? PressureEquation::Preconditioner::Multigrid
                                                                  : PressureEquation::Preconditioner::TwoLevel);
-        mPressure->assemble(mEps);
+        assemblePressure();
         if (mSettings.kEpsilon) {
             KEpsilonSettings k;
             k.inletIntensity = mSettings.inletIntensity, k.inletLength = mSettings.inletLength;
@@ -183,7 +187,7 @@ public:
             mVelocityAtStart = mU;
         }
         mTime = t;
-        mPressure->assemble(mEps); // eps changed
+        assemblePressure(); // eps changed
         rebuildViscous();
 
         auto t0 = Clock::now();
@@ -219,6 +223,16 @@ public:
 private:
     // --- geometry helpers -------------------------------------------------------------
     double area() const { return mGrid->cellSize() * mGrid->cellSize(); }
+    bool modelB() const { return mFluid.formulation == FluidProperties::Formulation::B; }
+    /// What multiplies grad p and g in the momentum of eps u: eps (model A) or 1 (model B).
+    double pressureWeight(std::size_t c) const { return modelB() ? 1.0 : mEps[c]; }
+    void assemblePressure()
+    {
+        if (modelB())
+            mPressure->assemble(std::vector<double>(mEps.size(), 1.0));
+        else
+            mPressure->assemble(mEps);
+    }
     /// Cross-section fraction of cell c (the open fraction of its axial faces).
     double section(std::size_t c) const
     {
@@ -272,7 +286,7 @@ private:
         const double rho = mFluid.density;
         mSource.resize(n);
         forCells(n, [&](std::size_t c) {
-            mSource[c] = mEps[c] * mFluid.gravity - (mEps[c] / rho) * mGradP[c] -
+            mSource[c] = pressureWeight(c) * (mFluid.gravity - (1.0 / rho) * mGradP[c]) -
                          (1.0 / (rho * mGrid->openVolume(c))) * mDrag[c];
         });
         const MomentumStep step{*mGrid,
@@ -299,8 +313,8 @@ private:
         const double rho = mFluid.density;
         auto u = [&](std::size_t c) { return Vec3{y[3 * c], y[3 * c + 1], y[3 * c + 2]} * (1.0 / mEps[c]); };
         forCells(n, [&](std::size_t c) {
-            Vec3 r =
-                mEps[c] * mFluid.gravity - (mEps[c] / rho) * mGradP[c] - (1.0 / (rho * g.openVolume(c))) * mDrag[c];
+            Vec3 r = pressureWeight(c) * (mFluid.gravity - (1.0 / rho) * mGradP[c]) -
+                     (1.0 / (rho * g.openVolume(c))) * mDrag[c];
             // Upwind advection with the last projected face fluxes (volume fluxes of eps u).
             Vec3 adv;
             for (int d = 0; d < 3; ++d) {
@@ -503,7 +517,8 @@ private:
                     const double e = 0.5 * (mEps[c] + mEps[m]);
                     const double un = 0.5 * (mU[c][d] + mU[m][d]);
                     const double rc = (dt / rho) * (0.5 * (mGradP[c][d] + mGradP[m][d]) - (mP[m] - mP[c]) / h);
-                    mFlux[c][std::size_t(d)] = g.faceFraction(c, 2 * d + 1) * area() * e * (un + rc);
+                    mFlux[c][std::size_t(d)] =
+                        g.faceFraction(c, 2 * d + 1) * area() * (e * un + (modelB() ? 1.0 : e) * rc);
                 } else if (d == 2 && topLayer(c)) {
                     mFlux[c][2] = section(c) * area() * mEps[c] * mU[c].z;
                 } else {
@@ -524,7 +539,8 @@ private:
                     mFlux[c][2] -= (dt / rho) * mPressure->outletCoefficient(c) * (0.0 - phiv[c]);
             }
         });
-        forCells(n, [&](std::size_t c) { mU[c] -= (dt / rho) * cellGradient(phiv, c); });
+        forCells(n,
+                 [&](std::size_t c) { mU[c] -= (dt / (rho * mEps[c]) * pressureWeight(c)) * cellGradient(phiv, c); });
         forCells(n, [&](std::size_t c) { mP[c] += phiv[c]; });
         return iterations;
     }
