@@ -36,6 +36,8 @@ VARIANTS = [
     ("porosity 5, d eps/dt in continuity", {"cfdem_porosity": "5", "void_fraction_rate": "true"}),
     ("porosity 5, coupling interval 200", {"cfdem_porosity": "5", "coupling_interval": "200"}),
     ("porosity 5, seed 2", {"cfdem_porosity": "5", "seed": "2"}),
+    ("porosity 5, model B", {"cfdem_porosity": "5", "model_type": '"B"'}),
+    ("porosity 1, model B", {"model_type": '"B"'}),
 ]
 
 
