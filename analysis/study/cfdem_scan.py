@@ -4,9 +4,10 @@
 with pellet; per run the mean of max(z + r) over t >= 3.8 s (the end of the ramp plus 2 s), its
 standard deviation, dp A / W', the regime and the wall seconds, as a Markdown table.
 
-Usage: /usr/bin/python3 analysis/study/cfdem_scan.py [--quick] [--jobs K] OUTDIR > table.md
+Usage: /usr/bin/python3 analysis/study/cfdem_scan.py [--quick] [--jobs K] [--first N] OUTDIR > table.md
   --quick: a 12 s hold instead of 60 s
   --jobs K: K runs at once (default 1)
+  --first N: only the first N variants
 Runs from the repository's root with build/release/scenarios/pellet built (or the executable
 named by the environment variable PELLET). A run whose output is already in OUTDIR is not run
 again, so an interrupted scan resumes.
@@ -87,21 +88,22 @@ def support(analysis):
     return sum(series) / len(series) if series else float("nan")
 
 
-def main(outdir, quick, jobs):
+def main(outdir, quick, jobs, first):
     os.makedirs(outdir, exist_ok=True)
+    variants = VARIANTS[:first]
     with open(SCENE) as f:
         base = f.read()
     hold = 12.0 if quick else None
-    names = [re.sub(r"\W+", "_", label).strip("_") for label, _ in VARIANTS]
+    names = [re.sub(r"\W+", "_", label).strip("_") for label, _ in variants]
     with concurrent.futures.ThreadPoolExecutor(max_workers=jobs) as pool:
         futures = [pool.submit(run, name, variant(base, keys, hold), outdir)
-                   for name, (_, keys) in zip(names, VARIANTS)]
+                   for name, (_, keys) in zip(names, variants)]
         results = [f.result() for f in futures]
     print("CFDEM mode (scenarios/study/validation_cfdem.toml), %s hold; H the mean of max(z + r) over "
           "t >= 3.8 s [cm] (std of H(t)); the study: 4.80 cm.\n" % ("a 12 s" if quick else "the 60 s"))
     print("| variant | H [cm] (std) | dp A / W' | regime | wall s (1 thread) |")
     print("|---|---|---|---|---|")
-    for (label, _), (h, s, analysis, seconds) in zip(VARIANTS, results):
+    for (label, _), (h, s, analysis, seconds) in zip(variants, results):
         regime = analysis.get("regime", {}).get("name", "?")
         print("| %s | %.2f (%.2f) | %.3f | %s | %.0f |" % (label, 100 * h, 100 * s, support(analysis), regime, seconds))
 
@@ -109,12 +111,14 @@ def main(outdir, quick, jobs):
 if __name__ == "__main__":
     args = sys.argv[1:]
     quick = "--quick" in args
-    jobs = 1
-    if "--jobs" in args:
-        k = args.index("--jobs")
-        jobs = int(args[k + 1])
-        del args[k:k + 2]
+    jobs, first = 1, len(VARIANTS)
+    for flag in ("--jobs", "--first"):
+        if flag in args:
+            k = args.index(flag)
+            value = int(args[k + 1])
+            del args[k:k + 2]
+            jobs, first = (value, first) if flag == "--jobs" else (jobs, value)
     args = [a for a in args if a != "--quick"]
     if len(args) != 1:
         sys.exit(__doc__)
-    main(args[0], quick, jobs)
+    main(args[0], quick, jobs, first)
