@@ -85,9 +85,26 @@ double memoryEstimate(const World& w)
     return double(P.size()) * (200.0 + 4.0 * 180.0 + 16.0) + 130.0 * slots;
 }
 
-int check(const std::string& path)
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
+/// --set KEY=VALUE pairs (the first '=' splits them).
+Overrides overridesOf(const std::vector<std::string>& sets)
 {
-    Scene sc = loadPrepared(path, {}, false);
+    Overrides out;
+    for (const auto& s : sets) {
+        const auto eq = s.find('=');
+        if (eq == std::string::npos || eq == 0)
+            throw SceneError("--set " + s + ": expected KEY=VALUE, as --set fluid.inlet_velocity=0.1");
+        out.emplace_back(s.substr(0, eq), s.substr(eq + 1));
+    }
+    return out;
+}
+
+int check(const std::string& path, const Overrides& overrides)
+{
+    RunOptions opt;
+    opt.overrides = overrides;
+    Scene sc = loadPrepared(path, opt, false);
     std::cout << path << ": valid\n";
     printScales(std::cout, sc);
     double total = 0.0;
@@ -207,12 +224,9 @@ void printFluidBench(const pellet::fluid::FluidTimings& t)
     const double cells = double(std::max<std::size_t>(1, t.cells)), np = double(std::max<std::size_t>(1, t.particles));
     std::cout << std::setprecision(4) << "bench fluid cells=" << t.cells << " particles=" << t.particles
               << " fluid_steps=" << t.fluidSteps;
-    const std::pair<const char*, double> phases[] = {{"deposit", t.deposit},
-                                                     {"filter", t.filter},
-                                                     {"exchange", t.exchange},
-                                                     {"predictor", t.predictor},
-                                                     {"pressure", t.pressure},
-                                                     {"turbulence", t.turbulence}};
+    const std::pair<const char*, double> phases[] = {{"deposit", t.deposit},   {"filter", t.filter},
+                                                     {"exchange", t.exchange}, {"predictor", t.predictor},
+                                                     {"pressure", t.pressure}, {"turbulence", t.turbulence}};
     for (const auto& [name, s] : phases)
         std::cout << " " << name << "_ms=" << 1e3 * s / steps << " " << name
                   << "_ns_per_cell=" << 1e9 * s / steps / cells << " " << name
@@ -248,7 +262,7 @@ int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int
 }
 
 int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet,
-        const std::string& logPath, std::size_t threads)
+        const std::string& logPath, std::size_t threads, const Overrides& overrides)
 {
     std::ofstream log;
     if (!logPath.empty()) {
@@ -256,6 +270,7 @@ int run(const std::string& path, const std::string& out, const std::string& rest
         if (!log) throw SceneError(logPath + ": cannot write the log file");
     }
     RunOptions opt;
+    opt.overrides = overrides;
     if (!out.empty()) opt.outputPath = out;
     if (!restart.empty()) opt.restartFrom = restart;
     opt.progress = [&](const Progress& p) {
@@ -352,8 +367,20 @@ int main(int argc, char** argv)
     runCmd->add_option("--restart", restart, "continue from this checkpoint file");
     runCmd->add_flag("--quiet", quiet, "print nothing but errors");
     runCmd->add_option("--log", log, "write a machine-readable log (JSON lines) to this file");
+    std::vector<std::string> sets;
+    const char* setHelp = "KEY=VALUE: override a scene key (dotted path, e.g. fluid.inlet_velocity=0.1, "
+                          "insert.0.count=300, stage.fluidized.duration=5; value in TOML, a bare word a string); "
+                          "repeatable";
+    runCmd->add_option("--set", sets, setHelp)
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     auto* checkCmd = app.add_subcommand("check", "validate a scene and print its derived numbers");
     checkCmd->add_option("scene", scene, "scene file (TOML)")->required();
+    checkCmd->add_option("--set", sets, setHelp)
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     std::uint64_t steps = 0;
     int repeat = 1;
     std::string benchOutput;
@@ -397,11 +424,11 @@ int main(int argc, char** argv)
         }
         if (threads == 0) threads = std::size_t(tbb::info::default_concurrency());
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-        if (*checkCmd) return check(scene);
+        if (*checkCmd) return check(scene, overridesOf(sets));
         if (*benchCmd) return bench(scene, threads, steps, repeat, benchOutput);
         if (*analyzeCmd)
             return cli::analyze({scene, window, heightDefinition, gravity, fluidDensity, shellTolerance, plots});
-        return run(scene, out, restart, quiet, log, threads);
+        return run(scene, out, restart, quiet, log, threads, overridesOf(sets));
     } catch (const SceneError& e) {
         std::cerr << "error: " << e.what() << std::endl;
         return kExitBadInput;

@@ -26,6 +26,10 @@ struct SceneError : std::runtime_error {
 
 struct LoadOptions {
     std::optional<std::filesystem::path> outputPath; ///< overrides [output] file
+    /// `pellet run --set KEY=VALUE`: dotted paths into the scene's tables (arrays of tables by
+    /// index from 0 or by their `name`), values in TOML (a bare word is a string), applied
+    /// over the file and then validated like it. Recorded at the end of the scene's text.
+    std::vector<std::pair<std::string, std::string>> overrides;
 };
 
 struct Scene {

@@ -26,6 +26,7 @@ Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& opt
 {
     LoadOptions lo;
     lo.outputPath = options.outputPath;
+    lo.overrides = options.overrides;
     Scene scene = loadScene(scenePath, builtinRegistry(), lo);
     if (!options.restartFrom) {
         prepareScene(scene, false, setupOthers);

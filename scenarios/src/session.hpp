@@ -17,7 +17,8 @@ const Registry& builtinRegistry();
 
 struct RunOptions {
     std::optional<std::filesystem::path> outputPath;
-    std::optional<std::filesystem::path> restartFrom; ///< a checkpoint file
+    std::optional<std::filesystem::path> restartFrom;           ///< a checkpoint file
+    std::vector<std::pair<std::string, std::string>> overrides; ///< --set KEY=VALUE (LoadOptions)
     ProgressSink progress;
     double progressInterval = 2.0; ///< wall seconds between progress reports
 };

@@ -101,6 +101,47 @@ TEST(Cli, AnalyzeReportsWhatCarriesTheSettledPipe)
     EXPECT_EQ(std::system(check.c_str()), 0) << check;
 }
 
+// `--set` is the file edited: the same state, whether a list's table is named by its index or
+// its name; a misspelt key is refused like the file's, named, with nothing written.
+TEST(Cli, SetOverridesAKeyAsEditingTheFileWould)
+{
+    pellet::test::TempDir dir("cli-set");
+    const auto scene = pellet::test::sourceDir() / "tests/data/scenes/pour_checkpointed.toml";
+    std::string text = readAll(scene);
+    const std::string from = "duration = 0.006", to = "duration = 0.003";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), to);
+    text.replace(text.find("count = 500"), 11, "count = 200");
+    const auto edited = dir.path / "edited.toml";
+    std::ofstream(edited) << text;
+    const Result byFile = shell("run " + edited.string() + " --out " + (dir.path / "file.h5").string());
+    const Result byIndex = shell("run " + scene.string() + " --set stage.0.duration=0.003 --set insert.0.count=200" +
+                                 " --out " + (dir.path / "index.h5").string());
+    const Result byName = shell("run --set stage.pour.duration=0.003 " + scene.string() +
+                                " --set insert.0.count=200 --out " + (dir.path / "name.h5").string());
+    ASSERT_EQ(byFile.code, 0) << byFile.out;
+    ASSERT_EQ(byIndex.code, 0) << byIndex.out;
+    ASSERT_EQ(byName.code, 0) << byName.out;
+    ASSERT_FALSE(hashLine(byFile.out).empty());
+    EXPECT_EQ(hashLine(byIndex.out), hashLine(byFile.out));
+    EXPECT_EQ(hashLine(byName.out), hashLine(byFile.out));
+    const Result plain = shell("check " + scene.string());
+    EXPECT_NE(plain.out.find("0.006 s"), std::string::npos) << plain.out; // the file itself is unchanged
+
+    pellet::test::TempDir empty("cli-set-bad");
+    for (const auto& [set, expect] :
+         {std::pair{"stage.0.duraton=1", "key 'duraton' (from --set): unknown key (did you mean 'duration'?)"},
+          std::pair{"stage.3.duration=1", "[[stage]] has no table #3"},
+          std::pair{"stage.pour.duration=abc", "key 'duration' (from --set): expected a number"},
+          std::pair{"insert.0.count=-5", "key 'count' (from --set): value -5 is out of range"},
+          std::pair{"duration=1", "expected a dotted path"}, std::pair{"stage.0.duration", "expected KEY=VALUE"}}) {
+        const Result r = shell("run " + scene.string() + " --set " + set, empty.path);
+        EXPECT_EQ(r.code, 2) << set << ": " << r.out;
+        EXPECT_NE(r.out.find(expect), std::string::npos) << set << ": " << r.out;
+    }
+    EXPECT_TRUE(std::filesystem::is_empty(empty.path));
+}
+
 TEST(Cli, RestartFromTheCheckpointPluginContinuesBitwise)
 {
     pellet::test::TempDir dir("cli-restart");
