@@ -264,11 +264,7 @@ int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int
 int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet,
         const std::string& logPath, std::size_t threads, const Overrides& overrides)
 {
-    std::ofstream log;
-    if (!logPath.empty()) {
-        log.open(logPath);
-        if (!log) throw SceneError(logPath + ": cannot write the log file");
-    }
+    std::ofstream log; // opened once the scene is loaded: a bad scene leaves no log behind
     RunOptions opt;
     opt.overrides = overrides;
     if (!out.empty()) opt.outputPath = out;
@@ -285,6 +281,10 @@ int run(const std::string& path, const std::string& out, const std::string& rest
     };
 
     Scene sc = loadPrepared(path, opt, true);
+    if (!logPath.empty()) {
+        log.open(logPath);
+        if (!log) throw SceneError(logPath + ": cannot write the log file");
+    }
     World& w = *sc.world;
     if (!quiet) {
         std::cout << "pellet " << pelletVersion() << ": " << path

@@ -582,6 +582,10 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
             f && f->value_exact<std::string>() && !f->value_exact<std::string>()->empty())
             scene.outputPath = *f->value_exact<std::string>();
     if (options.outputPath) scene.outputPath = *options.outputPath;
+    if ((scene.hasOutput || options.outputPath) && std::filesystem::is_directory(scene.outputPath))
+        throw SceneError(file + ": the output " + scene.outputPath.string() + " is a folder (" +
+                         (options.outputPath ? "--out" : "[output] file") + "); name a file, e.g. " +
+                         (scene.outputPath / (scene.name + ".h5")).string());
 
     BuildContext ctx{world.materials, path.parent_path(), scene.outputPath, seed, scene.text};
 

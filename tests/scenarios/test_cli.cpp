@@ -58,6 +58,19 @@ TEST(Cli, BadScenesExitWithCodeTwo)
         EXPECT_TRUE(std::filesystem::is_empty(dir.path)) << e.path().filename() << " left a file behind";
     }
     EXPECT_EQ(shell("run /nonexistent/scene.toml").code, 2);
+    // A bad scene leaves no log; an output path that is a folder, even an empty one, is refused
+    // and the folder left as it was.
+    const auto bad = pellet::test::sourceDir() / "tests/data/bad_scenes/density_nan.toml";
+    EXPECT_EQ(shell("run " + bad.string() + " --quiet --log " + (dir.path / "run.jsonl").string()).code, 2);
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path)) << "a log was left behind";
+    std::filesystem::create_directory(dir.path / "folder.h5");
+    const auto good = pellet::test::sourceDir() / "tests/data/scenes/pour_checkpointed.toml";
+    const Result folder = shell("run " + good.string() + " --quiet --out " + (dir.path / "folder.h5").string());
+    EXPECT_EQ(folder.code, 2) << folder.out;
+    EXPECT_NE(folder.out.find("is a folder (--out)"), std::string::npos) << folder.out;
+    EXPECT_TRUE(std::filesystem::is_directory(dir.path / "folder.h5"));
+    EXPECT_TRUE(std::filesystem::is_empty(dir.path / "folder.h5"));
+    std::filesystem::remove(dir.path / "folder.h5");
     std::ofstream(dir.path / "not.h5") << "text";
     const Result a = shell("analyze " + (dir.path / "not.h5").string());
     EXPECT_EQ(a.code, 2);
