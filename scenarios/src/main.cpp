@@ -238,11 +238,12 @@ void printFluidBench(const pellet::fluid::FluidTimings& t)
 }
 
 /// One line per run: what the benchmark programs and the side-by-side script parse.
-int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat, const std::string& output)
+int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int repeat, const std::string& output,
+          const Overrides& overrides)
 {
     for (int k = 0; k < repeat; ++k) {
-        const BenchResult r =
-            benchScene(path, steps, output.empty() ? std::nullopt : std::optional<std::filesystem::path>(output));
+        const BenchResult r = benchScene(
+            path, steps, output.empty() ? std::nullopt : std::optional<std::filesystem::path>(output), overrides);
         rusage u{};
         getrusage(RUSAGE_SELF, &u);
         const double ps = double(r.particles) * double(r.steps);
@@ -389,6 +390,10 @@ int main(int argc, char** argv)
     benchCmd->add_option("--threads", threads, "worker threads (default: all cores)");
     benchCmd->add_option("--steps", steps, "steps to time (default: the scene's stages)");
     benchCmd->add_option("--repeat", repeat, "runs, each from the initial state")->check(CLI::Range(1, 1000));
+    benchCmd->add_option("--set", sets, setHelp)
+        ->expected(1)
+        ->allow_extra_args(false)
+        ->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
     benchCmd->add_option("--output", benchOutput,
                          "write the scene's outputs and checkpoints to this file while timing (ns_output)");
     std::string heightDefinition = "top_fraction:0.05";
@@ -425,7 +430,7 @@ int main(int argc, char** argv)
         if (threads == 0) threads = std::size_t(tbb::info::default_concurrency());
         tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
         if (*checkCmd) return check(scene, overridesOf(sets));
-        if (*benchCmd) return bench(scene, threads, steps, repeat, benchOutput);
+        if (*benchCmd) return bench(scene, threads, steps, repeat, benchOutput, overridesOf(sets));
         if (*analyzeCmd)
             return cli::analyze({scene, window, heightDefinition, gravity, fluidDensity, shellTolerance, plots});
         return run(scene, out, restart, quiet, log, threads, overridesOf(sets));

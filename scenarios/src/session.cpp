@@ -63,10 +63,12 @@ Session runScene(const std::filesystem::path& scenePath, const RunOptions& optio
 namespace pellet {
 
 BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps,
-                       const std::optional<std::filesystem::path>& outputPath)
+                       const std::optional<std::filesystem::path>& outputPath,
+                       const std::vector<std::pair<std::string, std::string>>& overrides)
 {
     RunOptions options;
     options.outputPath = outputPath;
+    options.overrides = overrides;
     Scene sc = loadPrepared(scenePath, options, false);
     World& w = *sc.world;
     std::vector<std::unique_ptr<Plugin>> kept;

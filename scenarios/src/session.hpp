@@ -50,7 +50,8 @@ struct BenchResult {
 /// output path its output and checkpoint plugins are dropped, with one they write there (and
 /// their time is the profile's output phase).
 BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps,
-                       const std::optional<std::filesystem::path>& outputPath = std::nullopt);
+                       const std::optional<std::filesystem::path>& outputPath = std::nullopt,
+                       const std::vector<std::pair<std::string, std::string>>& overrides = {});
 
 /// Runs a scene. Bad input throws SceneError or SetupError before the first step; a run that
 /// fails (non-finite state) returns with outcome.status == RunStatus::Failed.
