@@ -66,8 +66,11 @@ def run(name, text, outdir):
     seconds_file = out + ".seconds"
     if not os.path.exists(out):  # pellet writes the final name only for a complete run
         t0 = time.time()
-        subprocess.run([PELLET, "run", scene, "--out", out, "--quiet", "--threads", "1"], check=True,
-                       stdout=subprocess.DEVNULL)
+        r = subprocess.run([PELLET, "run", scene, "--out", out, "--quiet", "--threads", "1"],
+                           stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+        if r.returncode != 0:  # a failed run is a result too: its first error line
+            errors = [l for l in r.stderr.splitlines() if l.startswith("error")]
+            return None, (errors[0] if errors else "exit %d" % r.returncode), None, time.time() - t0
         with open(seconds_file, "w") as f:
             f.write("%.1f\n" % (time.time() - t0))
     with h5py.File(out, "r") as f:
@@ -104,6 +107,9 @@ def main(outdir, quick, jobs, first):
     print("| variant | H [cm] (std) | dp A / W' | regime | wall s (1 thread) |")
     print("|---|---|---|---|---|")
     for (label, _), (h, s, analysis, seconds) in zip(variants, results):
+        if h is None:
+            print("| %s | failed: %s | | | %.0f |" % (label, s.replace("|", "/"), seconds))
+            continue
         regime = analysis.get("regime", {}).get("name", "?")
         print("| %s | %.2f (%.2f) | %.3f | %s | %.0f |" % (label, 100 * h, 100 * s, support(analysis), regime, seconds))
 
