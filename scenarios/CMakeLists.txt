@@ -1,4 +1,4 @@
-add_library(pellet_scenarios src/scene.cpp src/session.cpp)
+add_library(pellet_scenarios src/scene.cpp src/overrides.cpp src/session.cpp)
 add_library(pellet::scenarios ALIAS pellet_scenarios)
 target_include_directories(pellet_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(pellet_scenarios PUBLIC pellet::plugins pellet::fluid PRIVATE tomlplusplus::tomlplusplus pellet_warnings)
