@@ -204,16 +204,14 @@ int main(int argc, char** argv)
         bool multigrid = false;
     };
     const double half = 2.94e-3, whole = 5.88e-3;
-    for (const Solver& so : {Solver{half, Predictor::Adaptive, 1e-9, 50, 20261212},
-                             Solver{half, Predictor::Fixed, 1e-6, 50, 20261212},
-                             Solver{half, Predictor::ImplicitEuler, 1e-6, 50, 20261212, true},
-                             Solver{whole, Predictor::Adaptive, 1e-9, 50, 20261212},
-                             Solver{whole, Predictor::Fixed, 1e-6, 50, 20261212},
-                             Solver{whole, Predictor::Fixed, 1e-6, 100, 20261212},
-                             Solver{whole, Predictor::Fixed, 1e-6, 100, 7},
-                             Solver{whole, Predictor::ImplicitEuler, 1e-6, 100, 20261212},
-                             Solver{whole, Predictor::ImplicitEuler, 1e-6, 200, 20261212},
-                             Solver{whole, Predictor::ImplicitEuler, 1e-6, 400, 20261212}}) {
+    for (const Solver& so :
+         {Solver{half, Predictor::Adaptive, 1e-9, 50, 20261212}, Solver{half, Predictor::Fixed, 1e-6, 50, 20261212},
+          Solver{half, Predictor::ImplicitEuler, 1e-6, 50, 20261212, true},
+          Solver{whole, Predictor::Adaptive, 1e-9, 50, 20261212}, Solver{whole, Predictor::Fixed, 1e-6, 50, 20261212},
+          Solver{whole, Predictor::Fixed, 1e-6, 100, 20261212}, Solver{whole, Predictor::Fixed, 1e-6, 100, 7},
+          Solver{whole, Predictor::ImplicitEuler, 1e-6, 100, 20261212},
+          Solver{whole, Predictor::ImplicitEuler, 1e-6, 200, 20261212},
+          Solver{whole, Predictor::ImplicitEuler, 1e-6, 400, 20261212}}) {
         BedVariant v;
         v.model = "volume_averaged";
         v.forceUpdate = "fluid_step";
