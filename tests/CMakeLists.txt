@@ -31,7 +31,7 @@ pellet_test(test_scenarios
 pellet_test(test_plugins
   plugins/test_insertion.cpp
   plugins/test_output.cpp)
-target_link_libraries(test_plugins PRIVATE hdf5::hdf5)
+target_link_libraries(test_plugins PRIVATE hdf5::hdf5 ZLIB::ZLIB)
 target_compile_definitions(test_scenarios PRIVATE PELLET_BINARY="$<TARGET_FILE:pellet>")
 add_dependencies(test_scenarios pellet)
 

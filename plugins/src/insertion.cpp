@@ -8,7 +8,9 @@
 #include <zlib.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -230,7 +232,11 @@ private:
     std::uint64_t mAttempts, mSeed;
 };
 
-/// Reads id,x,y,z,radius,vx,vy,vz rows (header line first); zlib reads plain files too.
+/// Reads a CSV file of particles: a header naming the columns id, x, y, z, radius, vx, vy, vz
+/// (in any order; other columns are ignored), then one row per particle. zlib reads plain
+/// files too. Anything that would load silently wrong is refused with the line: a missing or
+/// repeated column, a row of another length, a field that is not a finite number, a NUL byte,
+/// a compressed stream cut short.
 class FileInsertion final : public Plugin {
 public:
     FileInsertion(std::string path, std::uint16_t material, double density)
@@ -241,32 +247,37 @@ public:
     void setup(World& w, bool restarting) override
     {
         if (restarting) return;
-        gzFile f = gzopen(mPath.c_str(), "rb");
-        if (!f) throw SetupError("insertion: cannot open '" + mPath + "'");
+        const std::string text = readWhole();
         std::vector<std::pair<long, ParticleInit>> rows;
-        char buf[1024];
-        std::size_t line = 0;
-        while (gzgets(f, buf, sizeof buf)) {
+        std::size_t line = 0, start = 0;
+        std::array<std::size_t, 8> column{};
+        std::size_t width = 0;
+        while (start < text.size()) {
+            const std::size_t end = std::min(text.find('\n', start), text.size());
+            const std::string s = text.substr(start, end - start);
+            start = end + 1;
             ++line;
-            if (line == 1) continue; // header
-            std::string s(buf);
-            if (s.find_first_not_of(" \t\r\n") == std::string::npos) continue;
-            std::replace(s.begin(), s.end(), ',', ' ');
-            std::istringstream in(s);
-            long id;
-            ParticleInit p;
-            if (!(in >> id >> p.position.x >> p.position.y >> p.position.z >> p.radius >> p.velocity.x >>
-                  p.velocity.y >> p.velocity.z) ||
-                !(p.radius > 0.0)) {
-                gzclose(f);
-                throw SetupError("insertion: " + mPath + ":" + std::to_string(line) +
-                                 ": expected id,x,y,z,radius,vx,vy,vz with radius > 0");
+            if (s.find('\0') != std::string::npos) fail(line, "a NUL byte (a damaged file?)");
+            const std::vector<std::string> fields = splitFields(s);
+            if (line == 1) {
+                column = headerColumns(fields, width);
+                continue;
             }
+            if (fields.size() == 1 && fields[0].empty()) continue; // a blank line
+            if (fields.size() != width)
+                fail(line, std::to_string(fields.size()) + " fields where the header has " + std::to_string(width));
+            std::array<double, 8> v{};
+            for (std::size_t k = 0; k < 8; ++k) v[k] = number(fields[column[k]], line, kColumns[k]);
+            if (!(v[4] > 0.0)) fail(line, "radius " + fields[column[4]] + " is not positive");
+            if (v[0] != std::floor(v[0])) fail(line, "id " + fields[column[0]] + " is not an integer");
+            ParticleInit p;
+            p.position = {v[1], v[2], v[3]};
+            p.radius = v[4];
+            p.velocity = {v[5], v[6], v[7]};
             p.density = mDensity;
             p.material = mMaterial;
-            rows.push_back({id, p});
+            rows.push_back({long(v[0]), p});
         }
-        gzclose(f);
         if (rows.empty()) throw SetupError("insertion: " + mPath + " holds no particles");
         // pellet's ids are dense from 0; keep the file's order of ids.
         std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
@@ -274,6 +285,73 @@ public:
     }
 
 private:
+    static constexpr std::array<const char*, 8> kColumns = {"id", "x", "y", "z", "radius", "vx", "vy", "vz"};
+
+    [[noreturn]] void fail(std::size_t line, const std::string& why) const
+    {
+        throw SetupError("insertion: " + mPath + ":" + std::to_string(line) + ": " + why);
+    }
+
+    /// The whole (decompressed) file; a stream that ends before its end is an error.
+    std::string readWhole() const
+    {
+        gzFile f = gzopen(mPath.c_str(), "rb");
+        if (!f) throw SetupError("insertion: cannot open '" + mPath + "'");
+        std::string text;
+        char buf[1 << 16];
+        int n;
+        while ((n = gzread(f, buf, sizeof buf)) > 0) text.append(buf, std::size_t(n));
+        int code = Z_OK;
+        const char* message = gzerror(f, &code);
+        const std::string why = n < 0 ? std::string(message) : std::string();
+        // gzclose reports a compressed stream cut short (Z_BUF_ERROR).
+        const int closed = gzclose(f);
+        if (n < 0 || closed != Z_OK)
+            throw SetupError("insertion: " + mPath + ": the file ends before its data does (" +
+                             (why.empty() ? "a truncated compressed stream" : why) + ")");
+        return text;
+    }
+
+    static std::vector<std::string> splitFields(const std::string& s)
+    {
+        std::vector<std::string> out;
+        std::size_t start = 0;
+        for (;;) {
+            const std::size_t comma = s.find(',', start);
+            std::string f = s.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+            const auto a = f.find_first_not_of(" \t\r"), b = f.find_last_not_of(" \t\r");
+            out.push_back(a == std::string::npos ? std::string() : f.substr(a, b - a + 1));
+            if (comma == std::string::npos) return out;
+            start = comma + 1;
+        }
+    }
+
+    /// Where each of kColumns is in the header.
+    std::array<std::size_t, 8> headerColumns(const std::vector<std::string>& names, std::size_t& width) const
+    {
+        std::array<std::size_t, 8> at{};
+        width = names.size();
+        for (std::size_t k = 0; k < 8; ++k) {
+            const auto hit = std::find(names.begin(), names.end(), kColumns[k]);
+            if (hit == names.end())
+                fail(1, std::string("the header has no column '") + kColumns[k] +
+                            "' (it needs id, x, y, z, radius, vx, vy, vz, in any order)");
+            if (std::find(hit + 1, names.end(), kColumns[k]) != names.end())
+                fail(1, std::string("the header names '") + kColumns[k] + "' twice");
+            at[k] = std::size_t(hit - names.begin());
+        }
+        return at;
+    }
+
+    double number(const std::string& field, std::size_t line, const char* what) const
+    {
+        char* end = nullptr;
+        const double v = std::strtod(field.c_str(), &end);
+        if (field.empty() || end != field.c_str() + field.size() || !std::isfinite(v))
+            fail(line, std::string("column '") + what + "': '" + field + "' is not a finite number");
+        return v;
+    }
+
     std::string mPath;
     std::uint16_t mMaterial;
     double mDensity;
@@ -401,8 +479,8 @@ void registerInsertion(Registry& r)
                                     ctx.materials[m].density, m, p.flag("fixed") ? kFlagFixed : kFlagNone});
                }});
     table.add({"file",
-               "particles read from a CSV file with columns id,x,y,z,radius,vx,vy,vz (a header line first; "
-               "gzip-compressed files are read as well)",
+               "particles read from a CSV file: a header naming the columns id, x, y, z, radius, vx, vy, vz (any "
+               "order; others ignored), a row per particle; gzip-compressed files are read as well",
                {stringParam("path", "the file, relative to the scene file", std::nullopt),
                 stringParam("material", "material of the particles", std::nullopt)},
                [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {

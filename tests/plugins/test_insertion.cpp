@@ -6,7 +6,10 @@
 #include "session.hpp"
 
 #include <gtest/gtest.h>
+#include <zlib.h>
 
+#include <filesystem>
+#include <fstream>
 #include <map>
 
 using namespace pellet;
@@ -115,5 +118,77 @@ TEST(Insertion, ARegionTooSmallSaysHowManyFit)
     } catch (const SetupError& e) {
         EXPECT_NE(std::string(e.what()).find("holds only"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("of the 3000"), std::string::npos) << e.what();
+    }
+}
+
+namespace {
+
+/// Runs the `file` insertion on `name` in `dir`; returns the world, or throws SetupError.
+std::unique_ptr<World> insertFile(const std::filesystem::path& dir, const std::string& name)
+{
+    auto world = std::make_unique<World>();
+    test::oneMaterial(*world, 1e7, 0.3, 2500, 0.5, 0.5);
+    const auto* f = builtinRegistry().plugins.at(PluginKind::Insertion).find("file");
+    Params p;
+    p.set("path", ParamValue(name), true);
+    p.set("material", ParamValue(std::string("m")), true);
+    BuildContext ctx{world->materials, dir, "out.h5", 1, ""};
+    f->make(p, ctx)->setup(*world, false);
+    return world;
+}
+
+std::string refusal(const std::filesystem::path& dir, const std::string& name)
+{
+    try {
+        insertFile(dir, name);
+    } catch (const SetupError& e) {
+        return e.what();
+    }
+    return "accepted";
+}
+
+} // namespace
+
+// Columns are found by the header's names; whatever would load silently wrong is refused with
+// the line and the reason: a truncated compressed stream, NUL bytes, a short row, a missing
+// column, a field that is not a finite number.
+TEST(Insertion, ACsvFileIsReadByItsHeaderAndRefusedWhenDamaged)
+{
+    test::TempDir dir("csv");
+    const std::string rows = "0,1e-3,0,0,0.01,0,0,0\n1,2e-3,0,0.02,0.01,0,0,0\n";
+    std::ofstream(dir.path / "plain.csv") << "id,radius,x,y,z,vx,vy,vz\n" << rows;
+    const auto w = insertFile(dir.path, "plain.csv");
+    ASSERT_EQ(w->particles.size(), 2u);
+    EXPECT_EQ(w->particles.radius[1], 2e-3); // the radius column comes second here
+    EXPECT_EQ(w->particles.position[1].z, 0.01);
+    EXPECT_EQ(w->particles.position[1].y, 0.02);
+
+    // A compressed file, then the same cut short.
+    std::string big = "id,x,y,z,radius,vx,vy,vz\n";
+    for (int i = 0; i < 2000; ++i) big += std::to_string(i) + "," + std::to_string(0.01 * i) + ",0,0,1e-3,0,0,0\n";
+    gzFile gz = gzopen((dir.path / "whole.csv.gz").c_str(), "wb");
+    gzwrite(gz, big.data(), unsigned(big.size()));
+    gzclose(gz);
+    EXPECT_EQ(insertFile(dir.path, "whole.csv.gz")->particles.size(), 2000u);
+    const auto whole = std::filesystem::file_size(dir.path / "whole.csv.gz");
+    std::filesystem::copy_file(dir.path / "whole.csv.gz", dir.path / "cut.csv.gz");
+    std::filesystem::resize_file(dir.path / "cut.csv.gz", whole / 2);
+    EXPECT_NE(refusal(dir.path, "cut.csv.gz").find("ends before its data does"), std::string::npos)
+        << refusal(dir.path, "cut.csv.gz");
+
+    const std::string header = "id,x,y,z,radius,vx,vy,vz\n";
+    std::ofstream(dir.path / "nul.csv") << header << rows << std::string(40, '\0') << "\n";
+    std::ofstream(dir.path / "short.csv") << header << "0,0,0,0,1e-3,0,0\n";
+    std::ofstream(dir.path / "nocolumn.csv") << "id,x,y,z,r,vx,vy,vz\n" << rows;
+    std::ofstream(dir.path / "inf.csv") << header << "0,inf,0,0,1e-3,0,0,0\n";
+    std::ofstream(dir.path / "text.csv") << header << "0,0,0,0,1e-3,0,0,fast\n";
+    for (const auto& [name, expect] :
+         {std::pair{"nul.csv", "nul.csv:4: a NUL byte"},
+          std::pair{"short.csv", "short.csv:2: 7 fields where the header has 8"},
+          std::pair{"nocolumn.csv", "nocolumn.csv:1: the header has no column 'radius'"},
+          std::pair{"inf.csv", "inf.csv:2: column 'x': 'inf' is not a finite number"},
+          std::pair{"text.csv", "text.csv:2: column 'vz': 'fast' is not a finite number"}}) {
+        const std::string why = refusal(dir.path, name);
+        EXPECT_NE(why.find(expect), std::string::npos) << name << ": " << why;
     }
 }
