@@ -1,7 +1,9 @@
 #!/usr/bin/python3
 """pellet's 3D fluid cost per fluid step, per active cell and per particle, across cell sizes
 and particle counts: `pellet bench` of the CFDEM scene (scenarios/study/validation_cfdem.toml,
-its fluid settings: implicit Euler, multigrid, k-epsilon) with the inflow on from the start,
+its fluid settings: implicit Euler, multigrid, k-epsilon; pellet's divided void fraction, since
+CFDEM's big particle refuses cells above d/2) with the inflow ramped up over the first 0.05 s (switched on at once, the first fluid step on cells of d/4 does
+not converge),
 cells of d, d/2, d/3, d/4 at N = 100 (5.88 mm spheres), and 100 to 10 000 spheres of 1.5 mm on
 cells of 1.96 mm (the pipe holds 10 000 of them below 0.25 m). One invocation, one thread.
 
@@ -16,7 +18,8 @@ import sys
 PELLET = os.environ.get("PELLET", "build/release/scenarios/pellet")
 SCENE = "scenarios/study/validation_cfdem.toml"
 D = 5.88e-3
-COMMON = ["fluid.start_time=0", "fluid.ramp_time=0"]
+# CFDEM's big particle refuses cells above d/2: pellet's divided scheme in every row.
+COMMON = ["fluid.start_time=0", "fluid.ramp_time=0.05", "fluid.void_fraction=divided"]
 
 
 def bench(sets, steps):
@@ -36,7 +39,7 @@ def phases(fields):
 
 
 def main(steps):
-    print("Cost per fluid step (one thread, %d DEM steps = %d fluid steps, inflow on from t = 0).\n"
+    print("Cost per fluid step (one thread, %d DEM steps = %d fluid steps, inflow ramped over the first 0.05 s).\n"
           % (steps, steps // 100))
     print("| cells | active cells | particles | fluid step ms | ns per cell-step | of which: predictor, "
           "pressure, turbulence ms | ns per particle-step (deposit + exchange) |")
@@ -47,9 +50,7 @@ def main(steps):
     for label, h, n, small in rows:
         sets = ["fluid.cell_size=%g" % h, "insert.0.count=%d" % n]
         if small:
-            # CFDEM's big particle wants cells of at most d/2: pellet's divided scheme for these.
-            sets += ["insert.0.distribution=mono", "insert.0.diameter=%g" % small, "insert.0.z_max=0.25",
-                     "fluid.void_fraction=divided"]
+            sets += ["insert.0.distribution=mono", "insert.0.diameter=%g" % small, "insert.0.z_max=0.25"]
         fields, loop = bench(sets, steps)
         ph = phases(fields)
         cells, fsteps = int(fields["cells"]), int(fields["fluid_steps"])
