@@ -249,6 +249,7 @@ public:
         if (restarting) return;
         const std::string text = readWhole();
         std::vector<std::pair<long, ParticleInit>> rows;
+        std::vector<std::size_t> lines; // of each row
         std::size_t line = 0, start = 0;
         std::array<std::size_t, 8> column{};
         std::size_t width = 0;
@@ -277,8 +278,10 @@ public:
             p.density = mDensity;
             p.material = mMaterial;
             rows.push_back({long(v[0]), p});
+            lines.push_back(line);
         }
         if (rows.empty()) throw SetupError("insertion: " + mPath + " holds no particles");
+        refusePassingThrough(rows, lines);
         // pellet's ids are dense from 0; keep the file's order of ids.
         std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
         for (const auto& r : rows) w.particles.add(r.second);
@@ -290,6 +293,42 @@ private:
     [[noreturn]] void fail(std::size_t line, const std::string& why) const
     {
         throw SetupError("insertion: " + mPath + ":" + std::to_string(line) + ": " + why);
+    }
+
+    /// Two spheres that overlap by more than the smaller radius would stop the run at its first
+    /// step as passing through each other (the engine's test): refused here, with both lines.
+    /// Smaller overlaps, as a settled bed from another code has, are kept. A hash of cells of
+    /// the largest diameter finds the candidates.
+    void refusePassingThrough(const std::vector<std::pair<long, ParticleInit>>& rows,
+                              const std::vector<std::size_t>& lines) const
+    {
+        double rmax = 0.0;
+        for (const auto& r : rows) rmax = std::max(rmax, r.second.radius);
+        const double h = 2.0 * rmax;
+        auto key = [h](const Vec3& x, int dx, int dy, int dz) {
+            const auto c = [h](double v, int d) { return std::int64_t(std::floor(v / h)) + d; };
+            return (std::uint64_t(c(x.x, dx)) * 73856093ULL) ^ (std::uint64_t(c(x.y, dy)) * 19349663ULL) ^
+                   (std::uint64_t(c(x.z, dz)) * 83492791ULL);
+        };
+        std::unordered_multimap<std::uint64_t, std::size_t> cells;
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            const ParticleInit& a = rows[i].second;
+            for (int dx = -1; dx <= 1; ++dx)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dz = -1; dz <= 1; ++dz) {
+                        const auto [lo, hi] = cells.equal_range(key(a.position, dx, dy, dz));
+                        for (auto it = lo; it != hi; ++it) {
+                            const ParticleInit& b = rows[it->second].second;
+                            const double overlap = a.radius + b.radius - norm(a.position - b.position);
+                            if (overlap > std::min(a.radius, b.radius))
+                                fail(lines[i], "this sphere overlaps the one of line " +
+                                                   std::to_string(lines[it->second]) + " by " +
+                                                   std::to_string(overlap) +
+                                                   " m, more than the smaller radius (two spheres in one place?)");
+                        }
+                    }
+            cells.emplace(key(a.position, 0, 0, 0), i);
+        }
     }
 
     /// The whole (decompressed) file; a stream that ends before its end is an error.

@@ -151,7 +151,7 @@ std::string refusal(const std::filesystem::path& dir, const std::string& name)
 
 // Columns are found by the header's names; whatever would load silently wrong is refused with
 // the line and the reason: a truncated compressed stream, NUL bytes, a short row, a missing
-// column, a field that is not a finite number.
+// column, a field that is not a finite number, two spheres in one place.
 TEST(Insertion, ACsvFileIsReadByItsHeaderAndRefusedWhenDamaged)
 {
     test::TempDir dir("csv");
@@ -182,12 +182,19 @@ TEST(Insertion, ACsvFileIsReadByItsHeaderAndRefusedWhenDamaged)
     std::ofstream(dir.path / "nocolumn.csv") << "id,x,y,z,r,vx,vy,vz\n" << rows;
     std::ofstream(dir.path / "inf.csv") << header << "0,inf,0,0,1e-3,0,0,0\n";
     std::ofstream(dir.path / "text.csv") << header << "0,0,0,0,1e-3,0,0,fast\n";
+    // Two spheres in one place would pass through each other at the first step; a small
+    // overlap (10 % of the radius here) is kept.
+    std::ofstream(dir.path / "twice.csv") << header << "0,0,0,0,1e-3,0,0,0\n\n1,0.01,0,0,1e-3,0,0,0\n"
+                                          << "2,0,0,1e-4,1e-3,0,0,0\n";
+    std::ofstream(dir.path / "touching.csv") << header << "0,0,0,0,1e-3,0,0,0\n1,1.9e-3,0,0,1e-3,0,0,0\n";
+    EXPECT_EQ(insertFile(dir.path, "touching.csv")->particles.size(), 2u);
     for (const auto& [name, expect] :
          {std::pair{"nul.csv", "nul.csv:4: a NUL byte"},
           std::pair{"short.csv", "short.csv:2: 7 fields where the header has 8"},
           std::pair{"nocolumn.csv", "nocolumn.csv:1: the header has no column 'radius'"},
           std::pair{"inf.csv", "inf.csv:2: column 'x': 'inf' is not a finite number"},
-          std::pair{"text.csv", "text.csv:2: column 'vz': 'fast' is not a finite number"}}) {
+          std::pair{"text.csv", "text.csv:2: column 'vz': 'fast' is not a finite number"},
+          std::pair{"twice.csv", "twice.csv:5: this sphere overlaps the one of line 2 by 0.0019"}}) {
         const std::string why = refusal(dir.path, name);
         EXPECT_NE(why.find(expect), std::string::npos) << name << ": " << why;
     }
