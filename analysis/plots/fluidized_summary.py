@@ -38,7 +38,8 @@ def main(path, prefix):
     with h5py.File(path, "r") as f:
         if f["pellet"].attrs.get("complete", 0) != 1:
             sys.exit(path + ": the run did not complete")
-        scene = f["scene"].attrs["text"]
+        # A scalar dataset; older outputs hold it as an attribute.
+        scene = f["scene"]["text"][()] if "text" in f["scene"] else f["scene"].attrs["text"]
         scene = scene.decode() if isinstance(scene, bytes) else str(scene)
         ts = f["timeseries"]
         t = ts["time"][:]

@@ -57,7 +57,10 @@ OutputFile::OutputFile(const std::filesystem::path& path) : mPath(path), mHandle
         auto meta = h5::openGroup(f, "pellet");
         if (H5Aexists(meta, "complete") <= 0 || h5::readAttribute<std::uint8_t>(meta, "complete") != 1)
             throw AnalysisError(p + ": a pellet output of a run that did not complete");
-        mSceneText = h5::readStringAttribute(h5::openGroup(f, "scene"), "text");
+        auto scene = h5::openGroup(f, "scene");
+        // A dataset; outputs written before the scene text outgrew attributes hold an attribute.
+        mSceneText = H5Lexists(scene, "text", H5P_DEFAULT) > 0 ? h5::readText(scene, "text")
+                                                               : h5::readStringAttribute(scene, "text");
         auto snaps = h5::openGroup(f, "snapshots");
         mSnapshots = children(snaps);
         if (mSnapshots.empty()) throw AnalysisError(p + ": a pellet output without snapshots");

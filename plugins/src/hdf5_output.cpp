@@ -62,7 +62,7 @@ public:
         h5::attribute(meta, "version", std::string(pelletVersion()));
         h5::attribute(meta, "restarted", std::uint8_t(restarting));
         auto scene = h5::createGroup(mFile, "scene");
-        h5::attribute(scene, "text", mSceneText);
+        h5::writeText(scene, "text", mSceneText);
         writeWalls(w);
         h5::createGroup(mFile, "snapshots");
     }

@@ -8,7 +8,34 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
+
 using namespace pellet;
+
+// A scene over 64 kB (an attribute's limit in HDF5's compact header, where an earlier layout
+// kept the text) is kept whole, with the overrides given on the command line.
+TEST(Hdf5Output, KeepsALongSceneTextWholeWithItsOverrides)
+{
+    test::TempDir dir("output-long");
+    std::ifstream in(test::sourceDir() / "tests/data/scenes/pour_checkpointed.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    text += "\n[output]\n";
+    for (int k = 0; k < 2000; ++k)
+        text += "# a long comment line to take the scene past 64 kB: " + std::to_string(k) + "\n";
+    ASSERT_GT(text.size(), 100000u);
+    const auto scene = dir.path / "long.toml";
+    std::ofstream(scene) << text;
+    RunOptions opt;
+    opt.outputPath = dir.path / "long.h5";
+    opt.overrides = {{"stage.0.duration", "0.001"}};
+    Session s = runScene(scene, opt);
+    ASSERT_EQ(s.outcome.status, RunStatus::Completed);
+    auto f = h5::openFile(opt.outputPath->string());
+    const std::string stored = h5::readText(h5::openGroup(f, "scene"), "text");
+    EXPECT_EQ(stored.substr(0, text.size()), text);
+    EXPECT_NE(stored.find("# stage.0.duration = 0.001"), std::string::npos);
+}
 
 TEST(Hdf5Output, HoldsTheFinalStateAndIsMarkedComplete)
 {
@@ -23,7 +50,7 @@ TEST(Hdf5Output, HoldsTheFinalStateAndIsMarkedComplete)
     auto meta = h5::openGroup(f, "pellet");
     EXPECT_EQ(h5::readAttribute<std::uint8_t>(meta, "complete"), 1);
     EXPECT_EQ(h5::readStringAttribute(meta, "status"), "completed");
-    EXPECT_EQ(h5::readStringAttribute(h5::openGroup(f, "scene"), "text"), s.scene.text);
+    EXPECT_EQ(h5::readText(h5::openGroup(f, "scene"), "text"), s.scene.text);
 
     hsize_t count = 0;
     H5Gget_num_objs(h5::openGroup(f, "snapshots"), &count);

@@ -178,6 +178,29 @@ inline Vec3 readVec3Attribute(hid_t obj, const std::string& name)
     check(H5Aread(attr, H5T_NATIVE_DOUBLE, &v), "read attribute " + name);
     return v;
 }
+/// A text as a scalar string dataset: unlike an attribute (64 kB at most in a compact header)
+/// it has no size limit.
+inline void writeText(hid_t parent, const std::string& name, const std::string& value)
+{
+    Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
+    H5Tset_size(type, std::max<std::size_t>(value.size(), 1));
+    H5Tset_strpad(type, H5T_STR_NULLPAD);
+    Handle space(H5Screate(H5S_SCALAR), H5Sclose);
+    Handle set(check(H5Dcreate2(parent, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT),
+                     "create dataset " + name),
+               H5Dclose);
+    check(H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, value.c_str()), "write dataset " + name);
+}
+inline std::string readText(hid_t parent, const std::string& name)
+{
+    Handle set(check(H5Dopen2(parent, name.c_str(), H5P_DEFAULT), "open dataset " + name), H5Dclose);
+    Handle type(H5Dget_type(set), H5Tclose);
+    std::string s(H5Tget_size(type), '\0');
+    check(H5Dread(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, s.data()), "read dataset " + name);
+    while (!s.empty() && s.back() == '\0') s.pop_back();
+    return s;
+}
+
 inline std::string readStringAttribute(hid_t obj, const std::string& name)
 {
     Handle attr(check(H5Aopen(obj, name.c_str(), H5P_DEFAULT), "open attribute " + name), H5Aclose);
