@@ -12,12 +12,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <map>
 #include <set>
 #include <sstream>
+#include <stdexcept>
 
 namespace pellet {
 
@@ -56,7 +58,6 @@ public:
 
     void setup(World& w, bool restarting) override
     {
-        std::filesystem::remove(mPath); // an older complete file must not pass for this run's
         mFile = h5::createFile(partialPath().string());
         auto meta = h5::createGroup(mFile, "pellet");
         h5::attribute(meta, "version", std::string(pelletVersion()));
@@ -65,6 +66,10 @@ public:
         h5::writeText(scene, "text", mSceneText);
         writeWalls(w);
         h5::createGroup(mFile, "snapshots");
+        // Only once this run's file has begun well: an older complete result, and its sidecar,
+        // must not pass for this run's.
+        std::filesystem::remove(mPath);
+        std::filesystem::remove(xdmfPath());
     }
 
     void start(World& w) override
@@ -119,6 +124,7 @@ public:
 
 private:
     std::filesystem::path partialPath() const { return mPath.string() + ".partial"; }
+    std::filesystem::path xdmfPath() const { return mPath.string() + ".xdmf"; }
 
     void writeWalls(const World& w)
     {
@@ -317,10 +323,24 @@ private:
         }
     }
 
+    /// The sidecar, written under a temporary name and renamed when whole.
     void writeXdmf() const
     {
+        const std::filesystem::path partial = xdmfPath().string() + ".partial";
+        {
+            std::ofstream x(partial);
+            writeXdmf(x);
+            x.flush();
+            if (!x) {
+                std::filesystem::remove(partial);
+                throw std::runtime_error("cannot write " + xdmfPath().string());
+            }
+        }
+        std::filesystem::rename(partial, xdmfPath());
+    }
+    void writeXdmf(std::ostream& x) const
+    {
         const std::string h5name = mPath.filename().string();
-        std::ofstream x(mPath.string() + ".xdmf");
         x << "<?xml version=\"1.0\" ?>\n<Xdmf Version=\"3.0\">\n <Domain>\n"
           << "  <Grid Name=\"particles\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
         for (const auto& s : mSnapshots) {

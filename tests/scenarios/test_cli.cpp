@@ -185,3 +185,24 @@ TEST(Cli, ABlownUpRunStopsWithADiagnosisAndKeepsItsLastCheckpoint)
     EXPECT_TRUE(std::filesystem::exists(out.string() + ".partial"));
     EXPECT_TRUE(std::filesystem::exists(dir.path / "b.checkpoint.h5")); // the last good state
 }
+
+// A complete run leaves its output and the sidecar whole (no temporary names); a later run to
+// the same name that fails takes both away with it, so no sidecar points at nothing.
+TEST(Cli, TheSidecarGoesWithItsOutput)
+{
+    pellet::test::TempDir dir("cli-sidecar");
+    const auto out = dir.path / "p.h5";
+    const auto good = pellet::test::sourceDir() / "scenarios/cases/pipe_settle.toml";
+    const Result r = shell("run " + good.string() + " --quiet --set stage.0.duration=0.01 --out " + out.string());
+    ASSERT_EQ(r.code, 0) << r.out;
+    EXPECT_TRUE(std::filesystem::exists(out));
+    EXPECT_TRUE(std::filesystem::exists(out.string() + ".xdmf"));
+    EXPECT_NE(readAll(out.string() + ".xdmf").find("</Xdmf>"), std::string::npos);
+    for (const auto& e : std::filesystem::directory_iterator(dir.path))
+        EXPECT_EQ(e.path().string().find(".partial"), std::string::npos) << e.path();
+    const Result failed = shell("run " + (pellet::test::sourceDir() / "tests/data/scenes/blowup.toml").string() +
+                                " --quiet --out " + out.string());
+    EXPECT_EQ(failed.code, 3) << failed.out;
+    EXPECT_FALSE(std::filesystem::exists(out));
+    EXPECT_FALSE(std::filesystem::exists(out.string() + ".xdmf"));
+}
