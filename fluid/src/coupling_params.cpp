@@ -254,8 +254,8 @@ void registerFluidPlugins(Registry& r)
     auto volumeAveraged = couplingParams();
     for (auto& extra : volumeAveragedParams()) volumeAveraged.push_back(extra);
     table.add({"volume_averaged",
-               "3D volume-averaged equations (model A): ARKStep IMEX momentum predictor, variable-coefficient "
-               "pressure equation by PCG",
+               "3D volume-averaged equations (model A or B): ARKStep IMEX or implicit-Euler momentum predictor, "
+               "variable-coefficient pressure equation by PCG",
                volumeAveraged, [](const Params& p, const BuildContext& ctx) {
                    VolumeAveragedSettings s;
                    s.relativeTolerance = p.real("relative_tolerance");

@@ -98,11 +98,12 @@ struct AxialSettings {
 };
 std::unique_ptr<FluidModel> makeAxialModel(const AxialSettings& settings);
 
-/// The 3D volume-averaged incompressible equations (model A), fractional step: momentum
+/// The 3D volume-averaged incompressible equations (model A or B), fractional step: momentum
 /// predictor by SUNDIALS ARKStep (IMEX: viscous terms implicit, GMRES matrix-free; advection,
-/// pressure gradient, gravity and the exchanged drag explicit), then a variable-coefficient
-/// pressure equation by SUNDIALS PCG (Jacobi preconditioner). Collocated cells, face fluxes
-/// with a Rhie-Chow correction.
+/// pressure gradient, gravity and the exchanged drag explicit) or by one backward-Euler step
+/// (everything that depends on u implicit, BiCGStab), then a variable-coefficient pressure
+/// equation by SUNDIALS PCG (two-level or multigrid preconditioner). Collocated cells, face
+/// fluxes with a Rhie-Chow correction.
 struct VolumeAveragedSettings {
     double relativeTolerance = 1e-4;
     double absoluteTolerance = 1e-6; ///< [m/s]
