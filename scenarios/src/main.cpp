@@ -287,6 +287,9 @@ int run(const std::string& path, const std::string& out, const std::string& rest
         if (!log) throw SceneError(logPath + ": cannot write the log file");
     }
     World& w = *sc.world;
+    if (!out.empty() && !sc.hasOutput)
+        std::cerr << "warning: " << path << " has no [output] table: no output file is written ('--out " << out
+                  << "' names only the files that follow it, as the checkpoint's); add [output] for one\n";
     if (!quiet) {
         std::cout << "pellet " << pelletVersion() << ": " << path
                   << (restart.empty() ? "" : " (restart from " + restart + ")") << ", " << threads << " thread"

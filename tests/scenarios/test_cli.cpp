@@ -161,6 +161,9 @@ TEST(Cli, RestartFromTheCheckpointPluginContinuesBitwise)
     const auto scene = pellet::test::sourceDir() / "tests/data/scenes/pour_checkpointed.toml";
     const Result full = shell("run " + scene.string() + " --out " + (dir.path / "full.h5").string());
     ASSERT_EQ(full.code, 0) << full.out;
+    // The scene has no [output]: --out names the checkpoint only, and pellet says so.
+    EXPECT_NE(full.out.find("has no [output] table: no output file is written"), std::string::npos) << full.out;
+    EXPECT_FALSE(std::filesystem::exists(dir.path / "full.h5"));
     // The checkpoint file holds the state at the last multiple of its interval before the end.
     const auto ck = dir.path / "full.checkpoint.h5";
     ASSERT_TRUE(std::filesystem::exists(ck));
