@@ -32,9 +32,9 @@ struct MomentumStep {
 
 class ImplicitMomentum {
 public:
-    /// Solves for u (on entry u^n, also the initial guess), the residual reduced by tolerance.
-    /// Throws std::runtime_error if the solver fails.
-    BiCGStabResult solve(const MomentumStep& step, std::vector<Vec3>& u, double tolerance);
+    /// Solves for u (on entry u^n, also the initial guess), the residual reduced by tolerance;
+    /// returns the iterations. Throws std::runtime_error if the solver fails.
+    int solve(const MomentumStep& step, std::vector<Vec3>& u, double tolerance);
 
 private:
     void assemble(const MomentumStep& step, const std::vector<Vec3>& u);

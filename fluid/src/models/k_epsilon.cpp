@@ -111,8 +111,7 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
     }
     mProduction.resize(n);
     mB.resize(n);
-    forEachIndex(
-        n, [&](std::size_t c) { mProduction[c] = mNut[c] * strainRate2(u, c); }, kLightInlineMax);
+    forCells(n, [&](std::size_t c) { mProduction[c] = mNut[c] * strainRate2(u, c); });
     const std::vector<double> kOld = mK, eOld = mE;
     // The wall functions first: their k and e are fixed values of the wall cells' rows, which
     // is what the interior cells balance against (as after each explicit sub-step).
@@ -121,32 +120,29 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
     // One field: (alpha V/dt + alpha V sink) q + advection - diffusion = alphaOld V q^n/dt + alpha V
     // source, with the sink and source rates from the old k and e.
     auto solveField = [&](std::vector<double>& q, double sigma, double inletValue, auto sinkRate, auto source) {
-        forEachIndex(
-            n,
-            [&](std::size_t c) {
-                if (mWallCell[c]) {
-                    mA.diag[c] = 1.0, mA.off[c] = {}, mB[c] = q[c];
-                    return;
-                }
-                const double V = g.openVolume(c);
-                double diag = alpha[c] * V * (1.0 / dt + sinkRate(c));
-                std::array<double, 6> off{};
-                for (std::size_t f = 0; f < 6; ++f) {
-                    const auto nb = g.neighbors(c)[f];
-                    if (nb < 0) continue;
-                    const auto m = std::size_t(nb);
-                    const double D = 0.5 * (alpha[c] + alpha[m]) * g.faceFraction(c, int(f)) * h *
-                                     (nu + 0.5 * (mNut[c] + mNut[m]) / sigma);
-                    diag += D;
-                    off[f] -= D;
-                }
-                double b = alphaOld[c] * V * q[c] / dt + alpha[c] * V * source(c);
-                if (addUpwindAdvection(g, flux, c, diag, off)) b += inflow * g.openFraction()[c] * h * h * inletValue;
-                mA.diag[c] = diag;
-                mA.off[c] = off;
-                mB[c] = b;
-            },
-            kLightInlineMax);
+        forCells(n, [&](std::size_t c) {
+            if (mWallCell[c]) {
+                mA.diag[c] = 1.0, mA.off[c] = {}, mB[c] = q[c];
+                return;
+            }
+            const double V = g.openVolume(c);
+            double diag = alpha[c] * V * (1.0 / dt + sinkRate(c));
+            std::array<double, 6> off{};
+            for (std::size_t f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[f];
+                if (nb < 0) continue;
+                const auto m = std::size_t(nb);
+                const double D = 0.5 * (alpha[c] + alpha[m]) * g.faceFraction(c, int(f)) * h *
+                                 (nu + 0.5 * (mNut[c] + mNut[m]) / sigma);
+                diag += D;
+                off[f] -= D;
+            }
+            double b = alphaOld[c] * V * q[c] / dt + alpha[c] * V * source(c);
+            if (addUpwindAdvection(g, flux, c, diag, off)) b += inflow * g.openFraction()[c] * h * h * inletValue;
+            mA.diag[c] = diag;
+            mA.off[c] = off;
+            mB[c] = b;
+        });
         solveBiCGStab(mA, mB, q, 1e-5, mWork, "k-epsilon");
     };
     solveField(

@@ -68,23 +68,20 @@ template <class T> double dotAll(const std::vector<T>& a, const std::vector<T>& 
     return deterministicSum<double>(a.size(), [&](std::size_t c) { return dotOf(a[c], b[c]); });
 }
 
-/// f(c) for every cell, in parallel (each writes its own entries).
-template <class F> void forCells(std::size_t n, F&& f) { forEachIndex(n, f, kLightInlineMax); }
 } // namespace detail
+
+/// f(c) for every cell, in parallel: each call writes only cell c's entries (loops of a few
+/// nanoseconds a cell, so inline up to kLightInlineMax cells).
+template <class F> void forCells(std::size_t n, F&& f) { forEachIndex(n, f, kLightInlineMax); }
 
 /// Work vectors of the solver, kept between calls.
 template <class T> struct BiCGStabWork {
     std::vector<T> r, rHat, p, v, s, t, y, z;
 };
 
-struct BiCGStabResult {
-    int iterations = 0;
-    double residual = 0.0; ///< ||b - A x|| / ||b|| at the end
-};
-
 template <class T> void applyStencil(const StencilMatrix& A, const std::vector<T>& x, std::vector<T>& y)
 {
-    detail::forCells(x.size(), [&](std::size_t c) {
+    forCells(x.size(), [&](std::size_t c) {
         T s = A.diag[c] * x[c];
         for (std::size_t f = 0; f < 6; ++f) s += A.off[c][f] * x[A.neighbor[c][f]];
         y[c] = s;
@@ -96,12 +93,12 @@ template <class T> void applyStencil(const StencilMatrix& A, const std::vector<T
 /// implicit time step b is dominated by the old state's V q^n/dt, and a residual relative to it
 /// would leave an error of tolerance q^n/dt in the balance of the terms that move q, which at a
 /// steady state is far larger than those terms' own error. `who` names the solve in the error
-/// thrown when it breaks down or does not converge in 1000 iterations.
+/// thrown when it breaks down or does not converge in 1000 iterations. Returns the iterations.
 template <class T>
-BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T>& x, double tolerance,
-                             BiCGStabWork<T>& w, const char* who)
+int solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T>& x, double tolerance,
+                  BiCGStabWork<T>& w, const char* who)
 {
-    using detail::dotAll, detail::forCells;
+    using detail::dotAll;
     const std::size_t n = x.size();
     for (auto* v : {&w.r, &w.rHat, &w.s, &w.t, &w.y, &w.z}) v->resize(n); // written before read
     w.p.assign(n, T{}), w.v.assign(n, T{});
@@ -112,10 +109,10 @@ BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, st
     double residual = std::sqrt(dotAll(w.r, w.r)), rho = 1.0, alpha = 1.0, omega = 1.0;
     const double goal = std::max(tolerance * residual, 1e-14 * scale);
     auto fail = [&](const std::string& why) { throw std::runtime_error(std::string(who) + ": BiCGStab " + why); };
-    BiCGStabResult result;
+    int iterations = 0;
     constexpr int kMaxIterations = 1000;
     while (residual > goal) {
-        if (result.iterations == kMaxIterations)
+        if (iterations == kMaxIterations)
             fail("did not converge in 1000 iterations (residual " + std::to_string(residual / scale) + ")");
         const double rhoNext = dotAll(w.rHat, w.r);
         if (rhoNext == 0.0 || !std::isfinite(rhoNext)) fail("broke down");
@@ -128,7 +125,7 @@ BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, st
         applyStencil(A, w.y, w.v);
         alpha = rho / dotAll(w.rHat, w.v);
         forCells(n, [&](std::size_t c) { w.s[c] = w.r[c] - alpha * w.v[c]; });
-        ++result.iterations;
+        ++iterations;
         if (std::sqrt(dotAll(w.s, w.s)) <= goal) {
             forCells(n, [&](std::size_t c) { x[c] += alpha * w.y[c]; });
             residual = std::sqrt(dotAll(w.s, w.s));
@@ -145,8 +142,7 @@ BiCGStabResult solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, st
         });
         residual = std::sqrt(dotAll(w.r, w.r));
     }
-    result.residual = residual / scale;
-    return result;
+    return iterations;
 }
 
 } // namespace pellet::fluid

@@ -39,9 +39,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// f(c) for every cell, in parallel: each call writes only cell c's entries.
-template <class F> void forCells(std::size_t n, F&& f) { forEachIndex(n, f, kLightInlineMax); }
-
 void check(int flag, const char* what)
 {
     if (flag < 0)
@@ -84,7 +81,7 @@ public:
         mPressure = std::make_unique<PressureEquation>(grid, mSettings.multigridPressure
                                                                  ? PressureEquation::Preconditioner::Multigrid
                                                                  : PressureEquation::Preconditioner::TwoLevel);
-        assemblePressure();
+        assemblePressure(true);
         if (mSettings.kEpsilon) {
             KEpsilonSettings k;
             k.inletIntensity = mSettings.inletIntensity, k.inletLength = mSettings.inletLength;
@@ -226,12 +223,13 @@ private:
     bool modelB() const { return mFluid.formulation == FluidProperties::Formulation::B; }
     /// What multiplies grad p and g in the momentum of eps u: eps (model A) or 1 (model B).
     double pressureWeight(std::size_t c) const { return modelB() ? 1.0 : mEps[c]; }
-    void assemblePressure()
+    /// Model A's coefficients follow eps; model B's do not, and are assembled once.
+    void assemblePressure(bool first = false)
     {
-        if (modelB())
-            mPressure->assemble(std::vector<double>(mEps.size(), 1.0));
-        else
+        if (!modelB())
             mPressure->assemble(mEps);
+        else if (first)
+            mPressure->assemble(std::vector<double>(mEps.size(), 1.0));
     }
     /// Cross-section fraction of cell c (the open fraction of its axial faces).
     double section(std::size_t c) const
@@ -297,7 +295,7 @@ private:
                                 mSource,
                                 mFluid.superficialVelocity(t + dt),
                                 dt};
-        return mImplicitMomentum.solve(step, mU, mSettings.relativeTolerance).iterations;
+        return mImplicitMomentum.solve(step, mU, mSettings.relativeTolerance);
     }
 
     // --- momentum: explicit part (advection, pressure, gravity, exchanged drag) ---------
