@@ -27,9 +27,6 @@ public:
     /// z = V-cycle applied to r.
     void apply(const double* r, double* z);
 
-    std::size_t levels() const { return mLevels.size(); }
-    std::size_t coarsestSize() const { return mLevels.back().size(); }
-
 private:
     struct Level {
         std::vector<std::array<std::int32_t, 6>> neighbor; ///< -1: none

@@ -85,8 +85,6 @@ double memoryEstimate(const World& w)
     return double(P.size()) * (200.0 + 4.0 * 180.0 + 16.0) + 130.0 * slots;
 }
 
-using Overrides = std::vector<std::pair<std::string, std::string>>;
-
 /// --set KEY=VALUE pairs (the first '=' splits them).
 Overrides overridesOf(const std::vector<std::string>& sets)
 {

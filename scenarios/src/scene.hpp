@@ -24,12 +24,15 @@ struct SceneError : std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
+/// `--set KEY=VALUE` pairs, in the order given.
+using Overrides = std::vector<std::pair<std::string, std::string>>;
+
 struct LoadOptions {
     std::optional<std::filesystem::path> outputPath; ///< overrides [output] file
     /// `pellet run --set KEY=VALUE`: dotted paths into the scene's tables (arrays of tables by
     /// index from 0 or by their `name`), values in TOML (a bare word is a string), applied
     /// over the file and then validated like it. Recorded at the end of the scene's text.
-    std::vector<std::pair<std::string, std::string>> overrides;
+    Overrides overrides;
 };
 
 struct Scene {

@@ -63,8 +63,7 @@ Session runScene(const std::filesystem::path& scenePath, const RunOptions& optio
 namespace pellet {
 
 BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps,
-                       const std::optional<std::filesystem::path>& outputPath,
-                       const std::vector<std::pair<std::string, std::string>>& overrides)
+                       const std::optional<std::filesystem::path>& outputPath, const Overrides& overrides)
 {
     RunOptions options;
     options.outputPath = outputPath;

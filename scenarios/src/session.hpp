@@ -17,8 +17,8 @@ const Registry& builtinRegistry();
 
 struct RunOptions {
     std::optional<std::filesystem::path> outputPath;
-    std::optional<std::filesystem::path> restartFrom;           ///< a checkpoint file
-    std::vector<std::pair<std::string, std::string>> overrides; ///< --set KEY=VALUE (LoadOptions)
+    std::optional<std::filesystem::path> restartFrom; ///< a checkpoint file
+    Overrides overrides;                              ///< --set KEY=VALUE (LoadOptions)
     ProgressSink progress;
     double progressInterval = 2.0; ///< wall seconds between progress reports
 };
@@ -51,7 +51,7 @@ struct BenchResult {
 /// their time is the profile's output phase).
 BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t steps,
                        const std::optional<std::filesystem::path>& outputPath = std::nullopt,
-                       const std::vector<std::pair<std::string, std::string>>& overrides = {});
+                       const Overrides& overrides = {});
 
 /// Runs a scene. Bad input throws SceneError or SetupError before the first step; a run that
 /// fails (non-finite state) returns with outcome.status == RunStatus::Failed.
