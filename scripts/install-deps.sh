@@ -9,6 +9,7 @@ packages=(
   libeigen3-dev libtbb-dev libhdf5-dev libtomlplusplus-dev libcli11-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libsundials-dev libopenvdb-dev libboost-dev libboost-iostreams-dev libcgal-dev
+  libopenmpi-dev openmpi-bin
   python3-numpy python3-h5py python3-matplotlib
 )
 [ "${1:-}" = fuzz ] && packages+=(clang libclang-rt-14-dev)

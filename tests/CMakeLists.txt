@@ -27,13 +27,24 @@ pellet_test(test_scenarios
   scenarios/test_pipe.cpp
   scenarios/test_restart.cpp
   scenarios/test_bad_scenes.cpp
-  scenarios/test_cli.cpp)
+  scenarios/test_cli.cpp
+  scenarios/test_sweep.cpp)
 pellet_test(test_plugins
   plugins/test_insertion.cpp
   plugins/test_output.cpp)
 target_link_libraries(test_plugins PRIVATE hdf5::hdf5 ZLIB::ZLIB)
 target_compile_definitions(test_scenarios PRIVATE PELLET_BINARY="$<TARGET_FILE:pellet>")
 add_dependencies(test_scenarios pellet)
+# The smoke sweep with --jobs 2 and under mpirun -np 2: the same results.csv (but the wall
+# times), and a second run that resumes without running a case. Long: MPI is not run under the
+# sanitizers.
+find_package(MPI COMPONENTS C)
+if(MPI_C_FOUND)
+  add_test(NAME SweepUnderMpiMatchesJobs
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/scenarios/sweep_mpi.sh $<TARGET_FILE:pellet> ${MPIEXEC_EXECUTABLE}
+                   ${PROJECT_SOURCE_DIR}/scenarios/study/sweeps/smoke.toml)
+  set_tests_properties(SweepUnderMpiMatchesJobs PROPERTIES LABELS long TIMEOUT 600)
+endif()
 
 # The scene loader's fuzzer (clang only; docs/fuzzing.md). Not built by default; CI builds it
 # with scripts/fuzz.sh and runs it on the seed scenes.

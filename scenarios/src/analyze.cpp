@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <sstream>
 #include <unordered_map>
@@ -32,6 +33,24 @@ std::filesystem::path executableDir()
     return ec ? std::filesystem::path(".") : exe.parent_path();
 }
 
+/// Writes text under a temporary name and renames it into place once it is whole: a full disk
+/// leaves the earlier file (if any) and an error, never a truncated file under the final name.
+void writeWholeFile(const std::string& path, const std::string& text)
+{
+    const std::string partial = path + ".partial";
+    {
+        std::ofstream out(partial, std::ios::binary);
+        out << text;
+        out.flush();
+        if (!out) {
+            std::error_code ec;
+            std::filesystem::remove(partial, ec);
+            throw std::runtime_error(path + ": cannot write the analysis (disk full or not writable)");
+        }
+    }
+    std::filesystem::rename(partial, path);
+}
+
 /// What every section reads: the file, its snapshots and the window.
 struct Run {
     explicit Run(const OutputFile& f) : file(f) {}
@@ -44,8 +63,19 @@ struct Run {
     const WallInfo* cylinder = nullptr; ///< the vertical pipe wall, if any
 };
 
+/// The numbers of the one-row summary, by column (summaryColumns()); absent ones stay empty.
+using Summary = std::map<std::string, std::string>;
+
+std::string text(double v)
+{
+    if (!std::isfinite(v)) return "";
+    std::ostringstream s;
+    s << std::setprecision(8) << v;
+    return s.str();
+}
+
 void writeHeightAndLoads(const Run& run, const AnalyzeOptions& o, const BedHeightDefinition& def, std::ostream& md,
-                         std::ostream& js)
+                         std::ostream& js, Summary& sum)
 {
     const Snapshot& last = run.window.back();
     std::vector<double> inWindow;
@@ -54,6 +84,9 @@ void writeHeightAndLoads(const Run& run, const AnalyzeOptions& o, const BedHeigh
     const MeanStd h = meanStd(inWindow);
     const WallLoads loads = wallLoads(run.file, run.from);
     const double support = loads.bottomVertical.mean + loads.wallVertical.mean;
+    sum["H"] = text(h.mean), sum["H_std"] = text(h.std), sum["support_over_weight"] = text(support / run.weight);
+    sum["F_zb"] = text(loads.bottomVertical.mean), sum["F_nw"] = text(loads.wallNormal.mean);
+    sum["F_tw"] = text(loads.wallTangential.mean), sum["F_zw"] = text(loads.wallVertical.mean);
     md << std::setprecision(6) << "# Analysis of " << o.path << "\n\n"
        << "- particles: " << last.id.size() << ", snapshots: " << run.file.snapshotCount()
        << ", last at t = " << last.time << " s; averages over t >= " << run.from << " s\n"
@@ -85,13 +118,14 @@ void writeHeightAndLoads(const Run& run, const AnalyzeOptions& o, const BedHeigh
     js << "]";
 }
 
-void writeShell(const Run& run, double tolerance, std::ostream& md, std::ostream& js)
+void writeShell(const Run& run, double tolerance, std::ostream& md, std::ostream& js, Summary& sum)
 {
     const Snapshot& last = run.window.back();
     const WallInfo& cyl = *run.cylinder;
     const ShellPoints shell = unwrapShell(last, cyl, tolerance);
     const ShellTessellation t = tessellate(shell);
     const ShellStatistics& st = t.stats;
+    sum["psi6"] = text(st.meanPsi6), sum["shell_six"] = text(st.fraction6);
     md << "- shell (centres within " << tolerance << " m of r = " << shell.shellRadius << " m): " << shell.point.size()
        << " particles, " << st.cells << " away from the edges: 5/6/7 neighbours " << st.fraction5 << " / "
        << st.fraction6 << " / " << st.fraction7 << " (other " << st.fractionOther << "), mean psi6 " << st.meanPsi6
@@ -137,6 +171,7 @@ void writeShell(const Run& run, double tolerance, std::ostream& md, std::ostream
     RegimeInputs in;
     in.shellTolerance = tolerance;
     const Regime r = classify(run.window, cyl, run.bottom, in);
+    sum["regime"] = r.name, sum["chi"] = text(r.structureIndex);
     md << "- structure index chi = " << r.structureIndex << " (caged in a static wall layer: " << r.cagedFraction
        << "), mobility " << r.mobility << " (" << r.mobilityMin << " to " << r.mobilityMax << "), hollowness "
        << r.hollowness << "\n- regime: **" << r.name << "** (" << r.reason << ")\n";
@@ -157,7 +192,7 @@ double windowMean(const std::vector<double>& t, const std::vector<double>& v, do
 
 /// The time series of support: dp A / W' (the fluid's pressure drop, when there is one) and
 /// the bottom's and the lateral wall's vertical support over W', thinned to at most 2000 rows.
-void writeSupportSeries(const Run& run, std::ostream& md, std::ostream& js)
+void writeSupportSeries(const Run& run, std::ostream& md, std::ostream& js, Summary& sum)
 {
     const WallSeries& s = run.file.wallSeries();
     const std::vector<double> dp = run.file.series("probes/fluid/pressure_drop");
@@ -178,6 +213,7 @@ void writeSupportSeries(const Run& run, std::ostream& md, std::ostream& js)
         dpShare.push_back(dp.empty() || area == 0.0 ? std::nan("") : dp[k] * area / run.weight);
     }
     const double dpMean = windowMean(t, dpShare, run.from);
+    sum["dp_over_weight"] = text(dpMean);
     md << "- support of the weight W' (buoyant with --fluid-density) over the window: bottom "
        << windowMean(t, bottomShare, run.from) << ", lateral wall " << windowMean(t, wallShare, run.from);
     if (std::isfinite(dpMean)) md << ", fluid dp A / W' " << dpMean;
@@ -333,16 +369,28 @@ int analyze(const AnalyzeOptions& o)
         run.diameter += 2.0 * last.radius[i] / double(last.radius.size());
     }
 
-    std::ostringstream md, js;
-    writeHeightAndLoads(run, o, def, md, js);
-    if (run.cylinder) writeShell(run, o.shellTolerance > 0.0 ? o.shellTolerance : 0.25 * run.diameter, md, js);
-    writeSupportSeries(run, md, js);
+    std::ostringstream md, js, csv;
+    Summary sum;
+    writeHeightAndLoads(run, o, def, md, js, sum);
+    if (run.cylinder) writeShell(run, o.shellTolerance > 0.0 ? o.shellTolerance : 0.25 * run.diameter, md, js, sum);
+    writeSupportSeries(run, md, js, sum);
     writeBedStructure(run, md, js);
     writeFluid(run, md, js);
-    js << "}\n";
+    js << ",\"summary\":{";
+    for (std::size_t k = 0; k < summaryColumns().size(); ++k) {
+        const std::string& c = summaryColumns()[k];
+        const std::string& v = sum[c];
+        csv << (k ? "," : "") << c;
+        js << (k ? "," : "") << json(c) << ":" << (v.empty() ? "null" : c == "regime" ? json(v) : v);
+    }
+    js << "}}\n";
+    csv << "\n";
+    for (std::size_t k = 0; k < summaryColumns().size(); ++k) csv << (k ? "," : "") << sum[summaryColumns()[k]];
+    csv << "\n";
     std::cout << md.str();
-    std::ofstream(o.path + ".analysis.md") << md.str();
-    std::ofstream(o.path + ".analysis.json") << js.str();
+    writeWholeFile(o.path + ".analysis.md", md.str());
+    writeWholeFile(o.path + ".analysis.json", js.str());
+    writeWholeFile(o.path + ".analysis.csv", csv.str());
     if (!o.plots) return 0;
     const auto script = executableDir() / "analyze_plots.py";
     const std::string cmd =

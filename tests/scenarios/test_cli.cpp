@@ -84,6 +84,10 @@ TEST(Cli, TomlReferenceIsCurrent)
     ASSERT_EQ(r.code, 0);
     EXPECT_EQ(r.out, readAll(pellet::test::sourceDir() / "docs/toml-reference.md"))
         << "regenerate: build/release/scenarios/pellet info --markdown > docs/toml-reference.md";
+    const Result sweep = shell("info --markdown --sweep");
+    EXPECT_EQ(sweep.code, 0);
+    EXPECT_EQ(sweep.out, readAll(pellet::test::sourceDir() / "docs/sweep-reference.md"))
+        << "regenerate: build/release/scenarios/pellet info --markdown --sweep > docs/sweep-reference.md";
 }
 
 TEST(Cli, EveryCaseIsValid)
@@ -91,9 +95,10 @@ TEST(Cli, EveryCaseIsValid)
     for (const char* folder : {"scenarios/cases", "scenarios/study"})
         for (const auto& e : std::filesystem::recursive_directory_iterator(pellet::test::sourceDir() / folder)) {
             if (e.path().extension() != ".toml") continue;
-            const Result r = shell("check " + e.path().string());
+            const bool sweep = e.path().parent_path().filename() == "sweeps"; // sweep files: every case
+            const Result r = shell((sweep ? "sweep --dry-run --out unused " : "check ") + e.path().string());
             EXPECT_EQ(r.code, 0) << e.path() << ": " << r.out;
-            EXPECT_NE(r.out.find("Rayleigh time"), std::string::npos);
+            EXPECT_NE(r.out.find(sweep ? "estimated CPU time" : "Rayleigh time"), std::string::npos);
         }
 }
 
