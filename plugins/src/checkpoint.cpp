@@ -125,9 +125,16 @@ void writeCheckpoint(const World& w, const std::filesystem::path& path)
             h5::attribute(g, "displacement", w.walls[k]->displacement());
         }
         writePluginStates(f, w);
-        H5Fflush(f, H5F_SCOPE_GLOBAL);
+        s.reset(), c.reset(), wg.reset(); // every object closed, so that closing the file writes it
+        try {
+            h5::closeFile(f, tmp);
+        } catch (const std::exception& e) {
+            std::error_code ec;
+            std::filesystem::remove(tmp, ec);
+            throw std::runtime_error(std::string(e.what()) + "; the previous checkpoint " + path.string() + " is kept");
+        }
     }
-    std::filesystem::rename(tmp, path);
+    std::filesystem::rename(tmp, path); // only a whole checkpoint replaces the last one
 }
 
 RestoredState readCheckpoint(World& w, const std::filesystem::path& path)

@@ -114,12 +114,12 @@ public:
         if (w.failure()) h5::attribute(meta, "failure", *w.failure());
         if (status == RunStatus::Completed) h5::attribute(meta, "complete", std::uint8_t(1));
         meta.reset();
-        H5Fflush(mFile, H5F_SCOPE_GLOBAL);
-        mFile.reset();
-        if (status == RunStatus::Completed) {
-            std::filesystem::rename(partialPath(), mPath);
-            writeXdmf();
-        }
+        // Checked: on a full disk the output stays *.partial and the run reports it.
+        h5::closeFile(mFile, partialPath().string());
+        if (status != RunStatus::Completed) return;
+        const auto xdmfPartial = writeXdmfPartial();
+        std::filesystem::rename(partialPath(), mPath);
+        std::filesystem::rename(xdmfPartial, xdmfPath());
     }
 
 private:
@@ -323,20 +323,21 @@ private:
         }
     }
 
-    /// The sidecar, written under a temporary name and renamed when whole.
-    void writeXdmf() const
+    /// The sidecar under a temporary name, whole (the caller renames it after the file it
+    /// describes), or an error with nothing left behind.
+    std::filesystem::path writeXdmfPartial() const
     {
         const std::filesystem::path partial = xdmfPath().string() + ".partial";
-        {
-            std::ofstream x(partial);
-            writeXdmf(x);
-            x.flush();
-            if (!x) {
-                std::filesystem::remove(partial);
-                throw std::runtime_error("cannot write " + xdmfPath().string());
-            }
+        std::ofstream x(partial);
+        writeXdmf(x);
+        x.close();
+        if (!x) {
+            std::filesystem::remove(partial);
+            throw std::runtime_error("cannot write " + xdmfPath().string() +
+                                     " (the disk is full or the folder not writable); the output stays as " +
+                                     partialPath().string());
         }
-        std::filesystem::rename(partial, xdmfPath());
+        return partial;
     }
     void writeXdmf(std::ostream& x) const
     {

@@ -13,6 +13,7 @@
 #include "pellet/plugins/builtin.hpp"
 
 #include <CLI/CLI.hpp>
+#include <hdf5.h>
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 
@@ -365,6 +366,12 @@ int run(const std::string& path, const std::string& out, const std::string& rest
 
 int main(int argc, char** argv)
 {
+    // HDF5 closes its files at exit, and crashes there on a file whose close failed (a full
+    // disk): pellet closes every file it writes itself and checks it, so that clean-up is off.
+    H5dont_atexit();
+    // Over a file-size limit (ulimit -f) a write fails with EFBIG, reported like a full disk,
+    // instead of the signal killing the run without a word.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"pellet: a CPU-only discrete element method engine"};
     app.require_subcommand(1);
     std::string scene, out, restart, log;

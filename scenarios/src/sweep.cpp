@@ -238,7 +238,9 @@ void writeResults(const SweepPlan& plan, const std::filesystem::path& out, const
     writeWhole(out / "results.md", md.str());
 }
 
-/// A rough CPU-time estimate of one case from this machine's measured rates (docs/sweeps.md).
+/// A rough CPU-time estimate of one case from this machine's measured rates (docs/sweeps.md):
+/// 0.15 us a particle-step (the study's dilute beds), a fluid cell-step 0.02 us in the plug and
+/// axial models, 1.5 us in the 3D model (k-epsilon, implicit Euler).
 double estimatedCpuSeconds(const SweepPlan& plan, const SweepCase& c)
 {
     RunOptions opt;
@@ -247,16 +249,22 @@ double estimatedCpuSeconds(const SweepPlan& plan, const SweepCase& c)
     double duration = 0.0;
     for (const auto& st : sc.stages) duration += st.duration;
     const double steps = duration / sc.world->settings.dt;
-    double seconds = steps * double(sc.world->particles.size()) * 1.0e-6; // ~1 us a particle-step in a dilute bed
+    double seconds = steps * double(sc.world->particles.size()) * 0.15e-6;
     toml::table root = toml::parse(sc.text);
     if (auto* f = root["fluid"].as_table()) {
         const double cell = (*f)["cell_size"].value<double>().value_or(1.0);
         const double r = (*f)["radius"].value<double>().value_or(0.0);
         const double h = (*f)["top"].value<double>().value_or(0.0) - (*f)["bottom"].value<double>().value_or(0.0);
-        const double cells = std::numbers::pi * r * r * h / (cell * cell * cell);
+        double volume = std::numbers::pi * r * r * h;
+        if (const auto* lo = (*f)["box_min"].as_array(), *hi = (*f)["box_max"].as_array(); lo && hi) {
+            volume = 1.0;
+            for (std::size_t k = 0; k < 3 && k < lo->size() && k < hi->size(); ++k)
+                volume *= (*hi)[k].value<double>().value_or(0.0) - (*lo)[k].value<double>().value_or(0.0);
+        }
+        const double cells = volume / (cell * cell * cell);
         const double interval = double((*f)["coupling_interval"].value<std::int64_t>().value_or(50));
         const bool threeD = (*f)["model"].value<std::string>().value_or("") == "volume_averaged";
-        seconds += steps / interval * cells * (threeD ? 1.5e-6 : 0.05e-6);
+        seconds += steps / interval * cells * (threeD ? 1.5e-6 : 0.02e-6);
     }
     return seconds;
 }

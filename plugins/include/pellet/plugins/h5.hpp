@@ -35,6 +35,13 @@ public:
     }
     hid_t id() const { return mId; }
     operator hid_t() const { return mId; }
+    /// Gives up the id without closing it.
+    hid_t release()
+    {
+        const hid_t id = mId;
+        mId = -1;
+        return id;
+    }
 
 private:
     hid_t mId = -1;
@@ -43,8 +50,12 @@ private:
 
 inline hid_t check(hid_t id, const std::string& what)
 {
-    if (id < 0) throw std::runtime_error("HDF5: cannot " + what);
-    return id;
+    if (id >= 0) return id;
+    const bool writing = what.rfind("write", 0) == 0 || what.rfind("create", 0) == 0;
+    throw std::runtime_error("HDF5: cannot " + what +
+                             (writing ? " (the disk is full, a file-size limit was reached, or the file is not "
+                                        "writable)"
+                                      : ""));
 }
 
 /// Silences HDF5's own error printing; pellet reports errors itself.
@@ -54,6 +65,18 @@ inline Handle createFile(const std::string& path)
 {
     quiet();
     return {check(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), "create " + path), H5Fclose};
+}
+/// Flushes and closes a file written by pellet, checking both: HDF5 keeps written data in its
+/// cache, so a full disk or a file-size limit may show only here. Throws; the handle is closed
+/// (or given up) either way.
+inline void closeFile(Handle& file, const std::string& path)
+{
+    const herr_t flushed = H5Fflush(file, H5F_SCOPE_GLOBAL);
+    const herr_t closed = H5Fclose(file.release());
+    if (flushed < 0 || closed < 0)
+        throw std::runtime_error("cannot write " + path +
+                                 ": the disk is full, a file-size limit was reached, or the "
+                                 "file is not writable");
 }
 inline Handle openFile(const std::string& path)
 {
