@@ -5,12 +5,14 @@
 
 #include "pellet/engine/world.hpp"
 
+#include <unistd.h>
 #include <zlib.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <iomanip>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -177,8 +179,10 @@ public:
     void setup(World& w, bool restarting) override
     {
         if (restarting) return; // the particles come from the checkpoint
+        checkMemory(mCount + w.particles.size());
         Random rng(mSeed);
         auto d = drawDiameters(mSizes, mCount, rng);
+        checkSolidFraction(d);
         // Largest first: they are the hardest to place.
         std::vector<std::size_t> order(d.size());
         for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
@@ -221,6 +225,36 @@ public:
     }
 
 private:
+    /// Refuses at once a count the machine cannot hold, instead of failing to allocate later:
+    /// about 1 kB a particle in a dense bed (its store, neighbour lists and contacts).
+    static void checkMemory(std::size_t particles)
+    {
+        const double need = double(particles) * 1024.0;
+        const double have = double(sysconf(_SC_PHYS_PAGES)) * double(sysconf(_SC_PAGE_SIZE));
+        if (have > 0.0 && need > have) {
+            std::ostringstream s;
+            s << std::setprecision(3) << "insertion: " << particles << " particles need about " << need / 1073741824.0
+              << " GiB (about 1 kB each), more than this machine's " << have / 1073741824.0 << " GiB; insert fewer";
+            throw SetupError(s.str());
+        }
+    }
+
+    /// Refuses a region too small for the spheres' volume: random packings of spheres stop
+    /// below 0.64 (random close packing), random sequential insertion near 0.38.
+    void checkSolidFraction(const std::vector<double>& d) const
+    {
+        double solid = 0.0;
+        for (double di : d) solid += std::numbers::pi / 6.0 * di * di * di;
+        const double fraction = solid / mRegion.volume();
+        if (fraction > 0.64) {
+            std::ostringstream s;
+            s << std::setprecision(3) << "insertion: " << mCount << " particles would fill " << fraction
+              << " of the region's volume; no random packing of spheres exceeds 0.64 (random insertion stops near "
+                 "0.38): enlarge the region or insert fewer";
+            throw SetupError(s.str());
+        }
+    }
+
     Region mRegion;
     SizeSpec mSizes;
     std::size_t mCount;

@@ -112,12 +112,20 @@ TEST(Insertion, BidisperseAndTruncatedDistributions)
 
 TEST(Insertion, ARegionTooSmallSaysHowManyFit)
 {
+    // 700 spheres of 5.88 mm would fill 0.49 of the region: a packing could, random insertion
+    // (which jams near 0.38) cannot; 3000 would fill 2.1 of it, refused before any attempt.
     try {
-        insert(with(kPipe, {{"diameter", 5.88e-3}, {"count", std::int64_t(3000)}, {"attempts", std::int64_t(2000)}}));
+        insert(with(kPipe, {{"diameter", 5.88e-3}, {"count", std::int64_t(700)}, {"attempts", std::int64_t(2000)}}));
         FAIL() << "accepted";
     } catch (const SetupError& e) {
         EXPECT_NE(std::string(e.what()).find("holds only"), std::string::npos) << e.what();
-        EXPECT_NE(std::string(e.what()).find("of the 3000"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("of the 700"), std::string::npos) << e.what();
+    }
+    try {
+        insert(with(kPipe, {{"diameter", 5.88e-3}, {"count", std::int64_t(3000)}}));
+        FAIL() << "accepted";
+    } catch (const SetupError& e) {
+        EXPECT_NE(std::string(e.what()).find("would fill 2.1 of the region"), std::string::npos) << e.what();
     }
 }
 
