@@ -49,6 +49,17 @@ struct SizeSpec {
     std::vector<double> diameters, fractions;
 };
 
+/// The largest diameter the distribution can draw (its mean plus 4 sigma when untruncated).
+double largestDiameter(const SizeSpec& s)
+{
+    if (s.distribution == "discrete")
+        return s.diameters.empty() ? 0.0 : *std::max_element(s.diameters.begin(), s.diameters.end());
+    if (s.distribution == "bidisperse") return s.diameter * (1.0 + s.spread);
+    if (s.distribution == "normal" || s.distribution == "lognormal")
+        return std::min(s.maxDiameter, s.diameter + 4.0 * s.sigma);
+    return s.diameter;
+}
+
 /// Exact counts per class (largest remainder), so 25/50/25 % of 300 is 75/150/75.
 std::vector<std::size_t> classCounts(const std::vector<double>& fractions, std::size_t n)
 {
@@ -316,6 +327,7 @@ public:
         }
         if (rows.empty()) throw SetupError("insertion: " + mPath + " holds no particles");
         refusePassingThrough(rows, lines);
+        refuseOutsideWalls(w, rows, lines);
         // pellet's ids are dense from 0; keep the file's order of ids.
         std::stable_sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
         for (const auto& r : rows) w.particles.add(r.second);
@@ -362,6 +374,24 @@ private:
                         }
                     }
             cells.emplace(key(a.position, 0, 0, 0), i);
+        }
+    }
+
+    /// A centre beyond a wall's surface (an overlap with it of more than the radius) puts the
+    /// sphere outside the domain: the run would stop at its first step. Refused with the line.
+    void refuseOutsideWalls(const World& w, const std::vector<std::pair<long, ParticleInit>>& rows,
+                            const std::vector<std::size_t>& lines) const
+    {
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            const ParticleInit& a = rows[i].second;
+            for (std::size_t k = 0; k < w.walls.size(); ++k) {
+                double delta = 0.0;
+                Vec3 normal;
+                if (w.walls[k]->touch(a.position, a.radius, delta, normal) && delta > a.radius)
+                    fail(lines[i], "this sphere's centre lies beyond wall " + std::to_string(k) + " (" +
+                                       w.walls[k]->describe() + "): it overlaps the wall by " + std::to_string(delta) +
+                                       " m, more than its radius");
+            }
         }
     }
 
@@ -486,57 +516,65 @@ SizeSpec sizeSpec(const Params& p)
 void registerInsertion(Registry& r)
 {
     auto& table = r.plugins[PluginKind::Insertion];
-    table.add({"random",
-               "N particles at random positions without overlap, in a box or an upright (z) cylinder",
-               {intParam("count", "number of particles", std::nullopt, 1, 1e8),
-                stringParam("material", "material of the particles", std::nullopt),
-                stringParam("region", "shape of the region the centres are drawn in", "box", {"box", "cylinder"}),
-                vectorParam("min", "m", "box: lower corner", Vec3{}),
-                vectorParam("max", "m", "box: upper corner", Vec3{}),
-                vectorParam("center", "m", "cylinder: a point of its (vertical) axis; z is ignored", Vec3{}),
-                realParam("radius", "m", "cylinder: radius", 0.0, 0.0),
-                realParam("z_min", "m", "cylinder: bottom", 0.0),
-                realParam("z_max", "m", "cylinder: top", 0.0),
-                stringParam("distribution", "size distribution", "mono",
-                            {"mono", "discrete", "bidisperse", "normal", "lognormal"}),
-                realParam("diameter", "m",
-                          "mono: the diameter; bidisperse: the mean d of d(1 +- spread); normal and "
-                          "lognormal: the mean diameter",
-                          0.0, 0.0),
-                realListParam("diameters", "m", "discrete: the diameters", std::vector<double>{}, 0.0, kInf, true),
-                realListParam("fractions", "-", "discrete: number fraction of each diameter (adding up to 1)",
-                              std::vector<double>{}, 0.0, 1.0),
-                realParam("spread", "-", "bidisperse: relative half-difference s", 0.0, 0.0, 1.0),
-                realParam("sigma", "m", "normal and lognormal: standard deviation of the diameter", 0.0, 0.0),
-                realParam("min_diameter", "m", "normal and lognormal: truncation below", 0.0, 0.0),
-                realParam("max_diameter", "m", "normal and lognormal: truncation above", kInf, 0.0),
-                vectorParam("velocity", "m/s", "initial velocity of every particle", Vec3{}),
-                realParam("velocity_spread", "m/s", "adds to each velocity component a uniform random value in +-this",
-                          0.0, 0.0),
-                boolParam("fixed", "the particles are not moved by the integrator (a rough base, an obstacle)", false),
-                intParam("attempts", "random positions tried per particle before giving up", 100000, 1, 1e9)},
-               [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
-                   Region region;
-                   region.cylinder = p.string("region") == "cylinder";
-                   if (region.cylinder) {
-                       region.center = p.vector("center");
-                       region.radius = p.real("radius");
-                       region.zMin = p.real("z_min");
-                       region.zMax = p.real("z_max");
-                       if (!(region.radius > 0.0)) throw ParamError("radius", "a cylinder region needs radius > 0");
-                       if (!(region.zMax > region.zMin)) throw ParamError("z_max", "z_max must be greater than z_min");
-                   } else {
-                       region.lo = p.vector("min");
-                       region.hi = p.vector("max");
-                       if (!(region.hi.x > region.lo.x && region.hi.y > region.lo.y && region.hi.z > region.lo.z))
-                           throw ParamError("max", "each coordinate of max must be greater than that of min");
-                   }
-                   const std::uint16_t m = ctx.material("material", p.string("material"));
-                   return std::make_unique<RandomInsertion>(region, sizeSpec(p), std::size_t(p.integer("count")), m,
-                                                            ctx.materials[m].density, p.vector("velocity"),
-                                                            p.real("velocity_spread"), p.flag("fixed"),
-                                                            std::uint64_t(p.integer("attempts")), ctx.seed);
-               }});
+    table.add(
+        {"random",
+         "N particles at random positions without overlap, in a box or an upright (z) cylinder",
+         {intParam("count", "number of particles", std::nullopt, 1, 1e8),
+          stringParam("material", "material of the particles", std::nullopt),
+          stringParam("region", "shape of the region the centres are drawn in", "box", {"box", "cylinder"}),
+          vectorParam("min", "m", "box: lower corner", Vec3{}),
+          vectorParam("max", "m", "box: upper corner", Vec3{}),
+          vectorParam("center", "m", "cylinder: a point of its (vertical) axis; z is ignored", Vec3{}),
+          realParam("radius", "m", "cylinder: radius", 0.0, 0.0),
+          realParam("z_min", "m", "cylinder: bottom", 0.0),
+          realParam("z_max", "m", "cylinder: top", 0.0),
+          stringParam("distribution", "size distribution", "mono",
+                      {"mono", "discrete", "bidisperse", "normal", "lognormal"}),
+          realParam("diameter", "m",
+                    "mono: the diameter; bidisperse: the mean d of d(1 +- spread); normal and "
+                    "lognormal: the mean diameter",
+                    0.0, 0.0),
+          realListParam("diameters", "m", "discrete: the diameters", std::vector<double>{}, 0.0, kInf, true),
+          realListParam("fractions", "-", "discrete: number fraction of each diameter (adding up to 1)",
+                        std::vector<double>{}, 0.0, 1.0),
+          realParam("spread", "-", "bidisperse: relative half-difference s", 0.0, 0.0, 1.0),
+          realParam("sigma", "m", "normal and lognormal: standard deviation of the diameter", 0.0, 0.0),
+          realParam("min_diameter", "m", "normal and lognormal: truncation below", 0.0, 0.0),
+          realParam("max_diameter", "m", "normal and lognormal: truncation above", kInf, 0.0),
+          vectorParam("velocity", "m/s", "initial velocity of every particle", Vec3{}),
+          realParam("velocity_spread", "m/s", "adds to each velocity component a uniform random value in +-this", 0.0,
+                    0.0),
+          boolParam("fixed", "the particles are not moved by the integrator (a rough base, an obstacle)", false),
+          intParam("attempts", "random positions tried per particle before giving up", 100000, 1, 1e9)},
+         [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
+             Region region;
+             region.cylinder = p.string("region") == "cylinder";
+             if (region.cylinder) {
+                 region.center = p.vector("center");
+                 region.radius = p.real("radius");
+                 region.zMin = p.real("z_min");
+                 region.zMax = p.real("z_max");
+                 if (!(region.radius > 0.0)) throw ParamError("radius", "a cylinder region needs radius > 0");
+                 if (!(region.zMax > region.zMin)) throw ParamError("z_max", "z_max must be greater than z_min");
+             } else {
+                 region.lo = p.vector("min");
+                 region.hi = p.vector("max");
+                 if (!(region.hi.x > region.lo.x && region.hi.y > region.lo.y && region.hi.z > region.lo.z))
+                     throw ParamError("max", "each coordinate of max must be greater than that of min");
+             }
+             const SizeSpec sizes = sizeSpec(p);
+             const double d = largestDiameter(sizes);
+             if (region.cylinder && d > 2.0 * region.radius)
+                 throw ParamError("radius", "the region's diameter " + std::to_string(2.0 * region.radius) +
+                                                " m is smaller than the largest sphere's, " + std::to_string(d) + " m");
+             if (!region.cylinder &&
+                 d > std::min({region.hi.x - region.lo.x, region.hi.y - region.lo.y, region.hi.z - region.lo.z}))
+                 throw ParamError("max", "the box is narrower than the largest sphere, " + std::to_string(d) + " m");
+             const std::uint16_t m = ctx.material("material", p.string("material"));
+             return std::make_unique<RandomInsertion>(
+                 region, sizes, std::size_t(p.integer("count")), m, ctx.materials[m].density, p.vector("velocity"),
+                 p.real("velocity_spread"), p.flag("fixed"), std::uint64_t(p.integer("attempts")), ctx.seed);
+         }});
     table.add({"particle",
                "one particle with a given position, velocity and spin",
                {vectorParam("position", "m", "centre", std::nullopt),

@@ -132,10 +132,11 @@ TEST(Insertion, ARegionTooSmallSaysHowManyFit)
 namespace {
 
 /// Runs the `file` insertion on `name` in `dir`; returns the world, or throws SetupError.
-std::unique_ptr<World> insertFile(const std::filesystem::path& dir, const std::string& name)
+std::unique_ptr<World> insertFile(const std::filesystem::path& dir, const std::string& name, bool floor = false)
 {
     auto world = std::make_unique<World>();
     test::oneMaterial(*world, 1e7, 0.3, 2500, 0.5, 0.5);
+    if (floor) world->walls.push_back(std::make_unique<PlaneWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 0));
     const auto* f = builtinRegistry().plugins.at(PluginKind::Insertion).find("file");
     Params p;
     p.set("path", ParamValue(name), true);
@@ -145,10 +146,10 @@ std::unique_ptr<World> insertFile(const std::filesystem::path& dir, const std::s
     return world;
 }
 
-std::string refusal(const std::filesystem::path& dir, const std::string& name)
+std::string refusal(const std::filesystem::path& dir, const std::string& name, bool floor = false)
 {
     try {
-        insertFile(dir, name);
+        insertFile(dir, name, floor);
     } catch (const SetupError& e) {
         return e.what();
     }
@@ -206,4 +207,19 @@ TEST(Insertion, ACsvFileIsReadByItsHeaderAndRefusedWhenDamaged)
         const std::string why = refusal(dir.path, name);
         EXPECT_NE(why.find(expect), std::string::npos) << name << ": " << why;
     }
+}
+
+// A sphere whose centre lies beyond a wall (below the floor) is refused with its line; one that
+// only overlaps the floor by less than its radius, as a settled bed from another code may, is
+// kept.
+TEST(Insertion, ACsvSphereBeyondAWallIsRefused)
+{
+    test::TempDir dir("csv-wall");
+    const std::string header = "id,x,y,z,radius,vx,vy,vz\n";
+    std::ofstream(dir.path / "below.csv") << header << "0,0,0,0.01,1e-3,0,0,0\n1,0.01,0,-2e-3,1e-3,0,0,0\n";
+    std::ofstream(dir.path / "resting.csv") << header << "0,0,0,0.5e-3,1e-3,0,0,0\n";
+    const std::string why = refusal(dir.path, "below.csv", true);
+    EXPECT_NE(why.find("below.csv:3: this sphere's centre lies beyond wall 0"), std::string::npos) << why;
+    EXPECT_NE(why.find("by 0.003"), std::string::npos) << why;
+    EXPECT_EQ(insertFile(dir.path, "resting.csv", true)->particles.size(), 1u);
 }
