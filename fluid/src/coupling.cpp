@@ -122,6 +122,7 @@ public:
             throw SetupError("[fluid] exchange: \"implicit_slip\" needs model = \"volume_averaged\" with "
                              "implicit_drag = true (the fluid's drag is then all implicit)");
         usePeriodicBox(w.settings.periodic);
+        if (!restarting) warnIfRegionMissesThePipe(mSettings.region, w);
         mGrid.emplace(mSettings.region, mSettings.cellSize);
         mCellCenters.resize(mGrid->size());
         mCellVolumes.resize(mGrid->size());

@@ -38,6 +38,11 @@ struct CouplingSettings {
     bool implicitSlipExchange = false;
 };
 
+/// A warning when a cylindrical fluid region does not fill the vertical pipe wall it lies in
+/// (off its axis, or a radius far from the wall's: a diameter given as the radius): the flow
+/// would bypass the bed or leave it. Silent when there is no such wall.
+void warnIfRegionMissesThePipe(const Region& region, const World& w);
+
 /// The coupling plugin over a fluid model.
 std::unique_ptr<Plugin> makeFluidCoupling(CouplingSettings settings, FluidProperties fluid, DragLaw law,
                                           std::unique_ptr<FluidModel> model);

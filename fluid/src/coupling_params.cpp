@@ -1,11 +1,13 @@
 // The [fluid] table: every key of the coupling and of its models, read into their settings,
 // and the three fluid plugins registered (docs/toml-reference.md lists the keys).
 #include "coupling.hpp"
+#include "pellet/engine/world.hpp"
 #include "pellet/fluid/register.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <iostream>
 #include <stdexcept>
 
 namespace pellet::fluid {
@@ -247,6 +249,27 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
     return makeFluidCoupling(std::move(s), fluid, std::move(law), std::move(model));
 }
 } // namespace
+
+void warnIfRegionMissesThePipe(const Region& region, const World& w)
+{
+    if (region.shape != Region::Shape::Cylinder) return;
+    for (const auto& wall : w.walls) {
+        const auto* pipe = dynamic_cast<const CylinderWall*>(wall.get());
+        if (!pipe || std::abs(pipe->axis().z) < 0.999) continue;
+        // The wall's axis at the region's mid-height.
+        const double s = (0.5 * (region.zMin + region.zMax) - pipe->axisPoint().z) / pipe->axis().z;
+        const Vec3 axis = pipe->axisPoint() + s * pipe->axis();
+        const double offset = std::hypot(region.centerX - axis.x, region.centerY - axis.y);
+        const double R = pipe->radius();
+        if (offset + region.radius <= 1.01 * R && region.radius >= 0.9 * R && offset <= 0.05 * R) return;
+        std::cerr << "warning: [fluid] the region (radius " << region.radius << " m, axis at x = " << region.centerX
+                  << ", y = " << region.centerY << " m) does not fill the pipe wall " << pipe->describe()
+                  << ": its axis is " << offset << " m off the wall's and its radius " << region.radius / R
+                  << " of the wall's; check [fluid] center and radius (a radius, not a "
+                  << "diameter)\n";
+        return;
+    }
+}
 
 void registerFluidPlugins(Registry& r)
 {

@@ -1,14 +1,18 @@
 // Grid and void fraction: exact areas and volumes, the open volume of the pipe, and every
 // scheme's conservation of the particles' volume (verification.md §2.1, last point).
+#include "coupling.hpp"
 #include "geometry.hpp"
+#include "pellet/engine/world.hpp"
 #include "pellet/fluid/grid.hpp"
 #include "void_fraction.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 #include <random>
+#include <sstream>
 
 using namespace pellet;
 using namespace pellet::fluid;
@@ -440,4 +444,25 @@ TEST(VoidFraction, CfdemBigParticleClipsAfterAllDepositsAndCountsTheDroppedVolum
     vf.map(std::vector<Vec3>{{0.5 * h, 0.5 * h, 0.0105}}, std::vector<double>{0.55 * h});
     EXPECT_EQ(vf.clippedCells(), 0u);
     EXPECT_EQ(vf.droppedVolume(), 0.0);
+}
+
+// A fluid cylinder that does not fill the pipe it lies in (its diameter given as the radius, or
+// off the axis) is named in a warning; one that fills it is silent.
+TEST(FluidRegion, ARegionThatMissesThePipeIsWarnedAbout)
+{
+    World w;
+    w.walls.push_back(std::make_unique<CylinderWall>(Vec3{0, 0, 0}, Vec3{0, 0, 1}, 0.0127, 0));
+    auto warning = [&](double cx, double radius) {
+        Region r;
+        r.centerX = cx, r.radius = radius, r.zMin = 0.0, r.zMax = 0.45;
+        std::ostringstream captured;
+        auto* old = std::cerr.rdbuf(captured.rdbuf());
+        warnIfRegionMissesThePipe(r, w);
+        std::cerr.rdbuf(old);
+        return captured.str();
+    };
+    EXPECT_EQ(warning(0.0, 0.0127), "");
+    EXPECT_NE(warning(0.0, 0.0254).find("its radius 2 of the wall's"), std::string::npos) << warning(0.0, 0.0254);
+    EXPECT_NE(warning(0.5, 0.0127).find("its axis is 0.5 m off the wall's"), std::string::npos) << warning(0.5, 0.0127);
+    EXPECT_NE(warning(0.0, 0.006).find("does not fill"), std::string::npos);
 }
