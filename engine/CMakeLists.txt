@@ -2,6 +2,7 @@ add_library(pellet_engine
   src/material.cpp
   src/params.cpp
   src/particle_store.cpp
+  src/placement.cpp
   src/registry.cpp
   src/run.cpp
   src/timestep.cpp

@@ -14,7 +14,8 @@ endfunction()
 pellet_test(test_engine
   engine/test_neighbors.cpp
   engine/test_determinism.cpp
-  engine/test_integrator.cpp)
+  engine/test_integrator.cpp
+  engine/test_timescales.cpp)
 pellet_test(test_analysis analysis/test_bed.cpp analysis/test_shell.cpp analysis/test_profiles.cpp)
 target_link_libraries(test_analysis PRIVATE pellet_analysis hdf5::hdf5)
 pellet_test(test_verification verification/test_verification.cpp)

@@ -42,36 +42,50 @@ TimeScales timeScales(const World& world, double impactSpeed)
     s.contactTime = std::numeric_limits<double>::infinity();
     const auto& P = world.particles;
     const auto& M = world.materials;
-    // The smallest particle of each material is the critical one for both time scales.
-    std::vector<std::size_t> smallest(M.size(), SIZE_MAX);
+    // The smallest and the largest particle of each material bound every pair's figures: the
+    // shortest contact is between the smallest, the deepest overlap (relative to the smaller
+    // diameter) a large sphere's on a small one.
+    std::vector<std::size_t> smallest(M.size(), SIZE_MAX), largest(M.size(), SIZE_MAX), count(M.size(), 0);
     for (std::size_t i = 0; i < P.size(); ++i) {
-        std::size_t& k = smallest[P.material[i]];
-        if (k == SIZE_MAX || P.radius[i] < P.radius[k]) k = i;
+        const auto m = P.material[i];
+        ++count[m];
+        if (smallest[m] == SIZE_MAX || P.radius[i] < P.radius[smallest[m]]) smallest[m] = i;
+        if (largest[m] == SIZE_MAX || P.radius[i] > P.radius[largest[m]]) largest[m] = i;
     }
     const CoefficientTable coeff(M, world.contactModel);
-    auto consider = [&](ContactEstimate e, const std::string& what) {
-        if (e.duration < s.contactTime) {
-            s.contactTime = e.duration;
-            s.criticalPair = what;
-        }
-        s.maxOverlapRatio = std::max(s.maxOverlapRatio, e.overlapRatio);
+    auto consider = [&](PairScale pair) {
+        if (pair.contactTime < s.contactTime) s.contactTime = pair.contactTime, s.criticalPair = pair.what;
+        s.maxOverlapRatio = std::max(s.maxOverlapRatio, pair.overlapRatio);
+        s.pairs.push_back(std::move(pair));
+    };
+    auto worst = [&](PairScale& pair, ContactEstimate e) {
+        pair.contactTime = std::min(pair.contactTime, e.duration);
+        pair.overlapRatio = std::max(pair.overlapRatio, e.overlapRatio);
     };
     std::set<std::uint16_t> wallMaterials;
     for (const auto& w : world.walls) wallMaterials.insert(w->material());
     for (std::uint16_t a = 0; a < M.size(); ++a) {
-        if (smallest[a] == SIZE_MAX) continue;
-        const double r = P.radius[smallest[a]], m = P.mass[smallest[a]];
-        s.rayleighTime = std::min(s.rayleighTime, rayleigh(r, M[a]));
-        for (std::uint16_t b = 0; b < M.size(); ++b) {
-            if (smallest[b] == SIZE_MAX) continue;
-            const double rb = P.radius[smallest[b]], mb = P.mass[smallest[b]];
-            consider(impact(world.contactModel, coeff(a, b), r * rb / (r + rb), m * mb / (m + mb), impactSpeed,
-                            2.0 * std::min(r, rb)),
-                     M[a].name + " - " + M[b].name);
+        if (!count[a]) continue;
+        s.rayleighTime = std::min(s.rayleighTime, rayleigh(P.radius[smallest[a]], M[a]));
+        const std::size_t sizesA[] = {smallest[a], largest[a]};
+        for (std::uint16_t b = a; b < M.size(); ++b) {
+            if (!count[b] || (a == b && count[a] < 2)) continue;
+            PairScale pair{M[a].name + " - " + M[b].name, std::numeric_limits<double>::infinity(), 0.0};
+            for (std::size_t i : sizesA)
+                for (std::size_t j : {smallest[b], largest[b]}) {
+                    const double ri = P.radius[i], rj = P.radius[j], mi = P.mass[i], mj = P.mass[j];
+                    worst(pair, impact(world.contactModel, coeff(a, b), ri * rj / (ri + rj), mi * mj / (mi + mj),
+                                       impactSpeed, 2.0 * std::min(ri, rj)));
+                }
+            consider(std::move(pair));
         }
-        for (std::uint16_t w : wallMaterials)
-            consider(impact(world.contactModel, coeff(a, w), r, m, impactSpeed, 2.0 * r),
-                     M[a].name + " - wall (" + M[w].name + ")");
+        for (std::uint16_t w : wallMaterials) {
+            PairScale pair{M[a].name + " - wall (" + M[w].name + ")", std::numeric_limits<double>::infinity(), 0.0};
+            for (std::size_t i : sizesA)
+                worst(pair,
+                      impact(world.contactModel, coeff(a, w), P.radius[i], P.mass[i], impactSpeed, 2.0 * P.radius[i]));
+            consider(std::move(pair));
+        }
     }
     return s;
 }

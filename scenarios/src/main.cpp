@@ -67,8 +67,12 @@ void printScales(std::ostream& o, const Scene& sc)
       << "  contact time t_c   " << s.contactTime << " s at " << sc.policy.impactSpeed << " m/s, " << s.criticalPair
       << "  (" << s.contactTime / w.settings.dt << " steps per contact)\n"
       << "  max overlap        " << 100 * s.maxOverlapRatio << " % of d expected at " << sc.policy.impactSpeed
-      << " m/s\n"
-      << "  stability limit    " << stableTimeStepLimit(s) << " s\n"
+      << " m/s\n";
+    if (s.pairs.size() > 1)
+        for (const auto& p : s.pairs)
+            o << "    " << std::left << std::setw(34) << p.what << std::right << " t_c " << p.contactTime
+              << " s, overlap " << 100 * p.overlapRatio << " % of d\n";
+    o << "  stability limit    " << stableTimeStepLimit(s) << " s\n"
       << "  skin               " << w.settings.skin << " m\n";
     if (s.maxOverlapRatio > 0.1)
         std::cerr << "warning: at " << sc.policy.impactSpeed << " m/s the expected overlap is "
@@ -317,9 +321,10 @@ int run(const std::string& path, const std::string& out, const std::string& rest
     if (!quiet || o.status != RunStatus::Completed) {
         std::ostream& os = o.status == RunStatus::Completed ? std::cout : std::cerr;
         os << std::setprecision(6) << (o.status == RunStatus::Failed ? "error: run failed: " : "") << o.message << "\n";
+        // Never the dt that just failed: at most half of it.
         if (o.status == RunStatus::Failed)
-            os << "  suggested dt: " << automaticTimeStep(sc.scales, sc.policy) << " s (now " << w.settings.dt
-               << " s)\n";
+            os << "  suggested dt: " << std::min(automaticTimeStep(sc.scales, sc.policy), 0.5 * w.settings.dt)
+               << " s (now " << w.settings.dt << " s)\n";
     }
     if (!quiet) {
         std::cout << std::setprecision(6) << "summary\n"

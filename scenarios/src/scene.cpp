@@ -1,6 +1,7 @@
 #include "scene.hpp"
 
 #include "overrides.hpp"
+#include "pellet/engine/placement.hpp"
 #include "table_check.hpp"
 
 #include <toml++/toml.h>
@@ -10,6 +11,7 @@
 #include <charconv>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <limits>
 #include <map>
 #include <set>
@@ -152,6 +154,19 @@ std::unique_ptr<Product> build(const toml::table& t, const FactoryTable<Product>
     } catch (const std::invalid_argument& e) {
         fail(typed, t.source(), "", e.what());
     }
+}
+
+/// Spheres placed inside each other or a wall: beyond half a diameter the run would stop at
+/// once as passing through (refused here, with the placement to blame, not dt); beyond 5 % they
+/// fly apart at the speed printed.
+void checkPlacement(const World& w, const std::string& file)
+{
+    const InitialOverlaps o = initialOverlaps(w);
+    if (o.pairRatio > 0.5 || o.wallRatio > 0.5)
+        throw SceneError(file + ": the initial placement puts spheres through each other or a wall: " +
+                         describeOverlaps(w, o, 0.5) + "; move them (the time step is not the cause)");
+    const std::string deep = describeOverlaps(w, o, 0.05);
+    if (!deep.empty()) std::cerr << "warning: " << file << ": " << deep << "\n";
 }
 
 std::string readFile(const std::filesystem::path& path)
@@ -438,6 +453,7 @@ void prepareScene(Scene& scene, bool restarting, bool setupOthers)
             throw SceneError(s.str());
         }
 
+    if (!restarting) checkPlacement(w, file);
     scene.scales = timeScales(w, scene.policy.impactSpeed);
     const double limit = stableTimeStepLimit(scene.scales);
     if (scene.requestedDt) {

@@ -8,14 +8,26 @@
 #include "pellet/engine/world.hpp"
 
 #include <string>
+#include <vector>
 
 namespace pellet {
+
+/// An impact of one kind of contact (two materials, or a material and a wall's) at the
+/// expected speed: the shortest duration and the largest overlap over its sizes.
+struct PairScale {
+    std::string what;          ///< "glass - glass", "glass - wall (steel)"
+    double contactTime = 0.0;  ///< [s]
+    double overlapRatio = 0.0; ///< delta_max / d of the smaller sphere [-]
+};
 
 struct TimeScales {
     double rayleighTime = 0.0;    ///< t_R of the smallest particle [s]
     double contactTime = 0.0;     ///< shortest Hertz contact duration at the impact speed [s]
     double maxOverlapRatio = 0.0; ///< largest delta_max / d at the impact speed [-]
     std::string criticalPair;     ///< which material pair gives contactTime
+    /// Every kind of contact the scene can have (a material with itself only with two
+    /// particles of it), each over the smallest and largest particle of its materials.
+    std::vector<PairScale> pairs;
 };
 
 struct TimeStepPolicy {
