@@ -225,6 +225,11 @@ private:
         std::vector<std::uint32_t> a, b;
         std::vector<Vec3> f, n;
         std::vector<double> fn, overlap;
+        // Sized exactly (no growth by doubling): the memory estimate counts 72 B a contact.
+        std::size_t touching = 0;
+        for (std::size_t p = 0; p < L.partner.size(); ++p) touching += L.overlap[p] > 0.0;
+        a.reserve(touching), b.reserve(touching), f.reserve(touching), n.reserve(touching);
+        fn.reserve(touching), overlap.reserve(touching);
         for (std::size_t i = 0; i + 1 < L.offset.size(); ++i)
             for (std::uint32_t p = L.offset[i]; p < L.offset[i + 1]; ++p) {
                 if (L.overlap[p] <= 0.0) continue;

@@ -81,15 +81,27 @@ void printScales(std::ostream& o, const Scene& sc)
                      "the material or check [time] impact_speed\n";
 }
 
-double memoryEstimate(const World& w)
+/// An upper bound of the run's memory: the process as loaded (libraries, the scene, its
+/// particles: its peak resident size now), plus what the run adds: per particle the store's
+/// copies, cells and lists (~200 B); per
+/// pair (at most about 4 listed pairs per particle in a dense bed) ~180 B; per particle near a
+/// wall its wall slot (~130 B); with an output, a snapshot's contact table (72 B a touching
+/// pair, at most the listed ones); and 16 MiB of threads and file caches. Measured (2 cores,
+/// one thread): 2 spheres 57.5 MiB estimated, 46 MiB peak; the 50 000-sphere box bed with its
+/// output 137.7 MiB estimated, 112 MiB peak.
+double memoryEstimate(const Scene& sc)
 {
-    // Per particle: the store (~200 B), cells and lists; per pair (about 4 listed pairs per
-    // particle in a dense bed): ~180 B; per particle near a wall now: its wall slot (~130 B).
+    const World& w = *sc.world;
     const auto& P = w.particles;
     double slots = 0.0;
     for (const auto& wall : w.walls)
         for (std::size_t i = 0; i < P.size(); ++i) slots += wall->near(P.position[i], P.radius[i] + w.settings.skin);
-    return double(P.size()) * (200.0 + 4.0 * 180.0 + 16.0) + 130.0 * slots;
+    const double snapshot = sc.hasOutput ? 4.0 * 72.0 : 0.0;
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    const double loaded = 1024.0 * double(u.ru_maxrss);
+    const double runBuffers = 16.0 * 1048576.0; // worker threads' stacks, HDF5's caches
+    return loaded + runBuffers + double(P.size()) * (200.0 + 4.0 * 180.0 + 16.0 + snapshot) + 130.0 * slots;
 }
 
 /// --set KEY=VALUE pairs (the first '=' splits them).
@@ -116,7 +128,7 @@ int check(const std::string& path, const Overrides& overrides)
     for (const auto& st : sc.stages) total += st.duration;
     std::cout << "  stages             " << sc.stages.size() << ", at most " << total
               << " s = " << std::uint64_t(total / sc.world->settings.dt) << " steps\n"
-              << "  memory estimate    " << memoryEstimate(*sc.world) / 1048576.0 << " MiB\n"
+              << "  memory estimate    " << memoryEstimate(sc) / 1048576.0 << " MiB (at most)\n"
               << "  output             " << (sc.hasOutput ? sc.outputPath.string() : "(none)") << "\n";
     return 0;
 }

@@ -274,6 +274,14 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     auto [st, sw] = table("scene");
     const Params sp = checkTable(st, sceneParams(), sw);
     scene.name = sp.string("name").empty() ? path.stem().string() : sp.string("name");
+    // The default output is NAME.h5 (and NAME.checkpoint.h5): a name no file can have is the
+    // name's fault, not [output]'s.
+    if (const toml::node* n = st.get("name");
+        n && (scene.name.size() > 200 || scene.name.find_first_of("/\\") != std::string::npos))
+        fail(sw, n->source(), "name",
+             "a name of " + std::to_string(scene.name.size()) +
+                 " characters" + (scene.name.find_first_of("/\\") != std::string::npos ? " with a slash" : "") +
+                 " cannot name the default output files: at most 200 characters, no slashes");
     const auto seed = std::uint64_t(sp.integer("seed"));
 
     // [time]
