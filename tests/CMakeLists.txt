@@ -83,3 +83,7 @@ target_include_directories(test_example_drag PRIVATE ${PROJECT_SOURCE_DIR}/scena
 add_test(NAME ExampleDragLibrary
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/fluid/example_drag.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR}
                  $<TARGET_FILE:test_example_drag>)
+
+# The drag laws' golden table is the output of its generator (an independent implementation).
+add_test(NAME DragGoldenTableIsCurrent
+         COMMAND sh -c "/usr/bin/python3 '${PROJECT_SOURCE_DIR}/analysis/verification/drag_golden.py' | diff - '${PROJECT_SOURCE_DIR}/tests/data/drag_golden.csv'")

@@ -1,7 +1,7 @@
 // pellet-scaling: cost per particle-step and memory per particle against N, on 1 and 2 threads:
 // (1) dense synthetic beds of 1e3 to 1e6 spheres (a slightly compressed jittered cubic lattice of
 // 1 mm spheres in contact, 3 contacts per particle, no walls); (2) the 200k box bed of
-// ../shared/bench/box from its exact initial state, tiled side by side in x and y to 0.4, 0.8
+// the box benchmark from its exact initial state (analysis/bench/data/box_200k.csv.gz), tiled side by side in x and y to 0.4, 0.8
 // and 1.0 million spheres (its walls dropped, no gravity: the contact work is the same), in
 // Morton order.
 // Small lattice beds (343 and 2197 spheres) show where a second thread starts to pay: their

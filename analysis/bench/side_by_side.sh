@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# pellet and LIGGGHTS side by side on the benchmark scenes of ../shared/bench (same initial state,
+# pellet and LIGGGHTS side by side on the benchmark scenes (same initial state,
 # contact model, time step and number of steps), alternating the two engines in one invocation so
 # that the machine's load hits both alike. Prints one line per run and the median ratio of the
 # loop times (LIGGGHTS' "Loop time" against pellet's step loop; set-up and reading excluded).
@@ -7,14 +7,17 @@
 # Usage: analysis/bench/side_by_side.sh [RUNS] [SCENE...]
 #   SCENE: box50k box200k pipe5e6 pipe5e8, each as  NAME (one thread / one process)  or  NAME:2
 #   (pellet on 2 threads against LIGGGHTS on 2 MPI processes). Default: 3 box50k box50k:2 pipe5e6
-# Needs LIGGGHTS (apt-get install liggghts) and a release build (scripts/build.sh).
+# Needs LIGGGHTS (apt-get install liggghts), a release build (scripts/build.sh), and in LIGGGHTS_BENCH
+# the folder of the LIGGGHTS side's inputs: box/in.box and box/initial_state_{50k,200k}.csv.gz,
+# pipe/in.pipe and pipe/data.pipe, tools/csv2data.py (the benchmark's own distribution; pellet's
+# scenes read the same initial states from scenarios/data and analysis/bench/data).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 runs=${1:-3}
 shift || true
 scenes=("$@")
 [ ${#scenes[@]} -gt 0 ] || scenes=(box50k box50k:2 pipe5e6)
-shared=../shared/bench
+shared=${LIGGGHTS_BENCH:?set LIGGGHTS_BENCH to the folder of the LIGGGHTS benchmark inputs}
 pellet=build/release/scenarios/pellet
 command -v liggghts >/dev/null || { echo "side_by_side: LIGGGHTS is not installed (apt-get install liggghts)" >&2; exit 2; }
 [ -x "$pellet" ] || { echo "side_by_side: build pellet first (scripts/build.sh)" >&2; exit 2; }

@@ -13,7 +13,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-# Points digitized from Chung & Ooi (2011) as quoted in ../shared/docs/verification.md 1.3.
+# Points digitized from the published curves of Chung & Ooi, Granular Matter 13 (2011) 643.
 DIGITIZED = {
     "chung_ooi_4_tangential_restitution": ([5, 10, 15, 20, 30], [0.92, 0.49, 0.37, 0.37, 0.47]),
     "chung_ooi_4_spin": ([49.6, 59.7, 69.5], [461, 358, 245]),

@@ -59,7 +59,7 @@ int main(int argc, char** argv)
           "`/usr/bin/python3 analysis/verification/plot_curves.py docs/verification`); do not edit by hand. "
           "Each benchmark is a scene under `scenarios/cases/verification/`, run (with the sweep the benchmark asks "
           "for) by `analysis/verification/cases.cpp`; the tests in `tests/verification/` assert the same checks. "
-          "Inputs and expected values: ../shared/docs/verification.md, with its sources.\n\n"
+          "Inputs and expected values: the benchmarks' published sources, named in the last column.\n\n"
        << (quick ? "**Quick run**: long benchmarks (packing, Janssen) and the long energy run were skipped.\n\n" : "")
        << passed << " of " << r.checks.size() << " checks pass.\n\n"
        << "| benchmark | quantity | expected | measured | error | tolerance | pass | source of the expectation |\n"
@@ -71,7 +71,7 @@ int main(int argc, char** argv)
            << kind << " | " << (c.passed() ? "yes" : "**no**") << " | " << c.source << " |\n";
     }
     md << "\n## Curves\n\nMeasured (points) against rigid-body theory where it applies (lines) and, for tests 4 and 8, "
-          "values digitized from the published curves as quoted in ../shared/docs/verification.md 1.3 (crosses). "
+          "values digitized from the published curves of Chung & Ooi (2011) (crosses). "
           "Below the gross-sliding limit the result depends on the tangential compliance (Mindlin, "
           "k_t/k_n = 2(1-nu)/(2-nu)); there the comparison is with the Thornton et al. (2011) / Maw, Barber & "
           "Fawcett (1976) curves through those points.\n\n";
@@ -83,7 +83,7 @@ int main(int argc, char** argv)
           "Below the sliding limit pellet follows the compliant (Mindlin) behaviour; for test 8 it meets the "
           "digitized curve (peak near x = 1.5), for test 4 the digitized low-angle e_t (0.37-0.49) lies far below "
           "pellet's (0.62-0.70) and below the sliding theory at 30 degrees, which pellet meets: "
-          "../shared/docs/verification.md warns that the definition behind those digitized values is unclear, so "
+          "the definition behind those digitized values is unclear (Chung & Ooi do not state it), so "
           "they are shown, not asserted.\n"
           "- **Packing.** Spheres poured on a flat floor between flat walls crystallise near them; the interior "
           "of a 12 d box measured 0.68-0.73 frictionless. As Silbert et al. (2002), the bed stands on a rough base "

@@ -52,8 +52,8 @@ double thorntonGamma(double e)
     // gamma grows without bound as e -> 0 (infinite damping at e = 0); below 1e-4 the
     // restitution is that of e = 1e-4, well within the 1e-3 the law is good for anyway.
     e = std::max(e, 1e-4);
-    // Thornton, Cummins & Cleary, Powder Technol. 233 (2013) 30, eq. for gamma(e); coefficients
-    // as in ../shared/docs/verification.md 1.2.
+    // Thornton, Cummins & Cleary, Powder Technol. 233 (2013) 30, eq. for gamma(e), with the
+    // polynomial coefficients of its alpha(e) fit.
     static constexpr double h[] = {-6.918798, -16.41105, 146.8049,  -796.4559, 2928.711,
                                    -7206.864, 11494.29,  -11342.18, 6276.757,  -1489.915};
     double poly = 0.0;

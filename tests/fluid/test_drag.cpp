@@ -1,5 +1,6 @@
-// Drag laws against the golden table of ../shared/docs/verification.md §3.3, the switch
-// points of §3.2b, and the user-library loader's errors.
+// Drag laws against the golden table tests/data/drag_golden.csv (an independent
+// re-implementation of each law's primary source), at their switch points (Re = 999 and 1001,
+// eps = 0.79 and 0.81), and the user-library loader's errors.
 #include "pellet/fluid/drag.hpp"
 
 #include <gtest/gtest.h>

@@ -29,7 +29,7 @@ TEST(PipeSettle, BottomPlusWallSupportEqualsWeight)
     EXPECT_GT(wallShare, 0.01);               // the wall carries part of it (Janssen), not nothing
     EXPECT_LT(w.kineticEnergy(), 1e-9);
     // Contacts: LIGGGHTS reports 736 unique pairs for this scene from its own initial state
-    // (../shared/bench/pipe/SCENE.md, E = 5e6 Pa); a random packing of the same spheres lands
+    // (the pipe benchmark, E = 5e6 Pa; analysis/bench/side_by_side.sh); a random packing of the same spheres lands
     // within a few percent of it.
     EXPECT_NEAR(double(w.touchingPairs()) / 736.0, 1.0, 0.05);
     EXPECT_TRUE(std::filesystem::exists(*opt.outputPath));

@@ -1,6 +1,6 @@
 #pragma once
-// Shared pieces of the built-in drag laws (docs/fluid.md, "Drag laws"; formulas from
-// ../shared/docs/verification.md §3, each cross-checked there against public codes).
+// Shared pieces of the built-in drag laws (docs/fluid.md, "Drag laws": each law's equations
+// and its primary source).
 #include <cmath>
 
 namespace pellet::fluid::drag {

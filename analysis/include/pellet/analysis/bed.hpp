@@ -5,7 +5,7 @@
 /// Bed height, measured from the bottom plane (the first plane wall whose normal points up, or
 /// z = 0), by one of three definitions:
 /// - `max_top`: the top of the highest particle, max(z + r) (the research group's
-///   post-processing code, see ../shared/docs/paper-methods.md);
+///   post-processing code, as described in docs/study.md);
 /// - `top_fraction` f: the mean of z + r over the highest fraction f of the particles (default
 ///   0.05), which a single particle thrown up does not move;
 /// - `quantile` q: the height below which a fraction q of the particle centres lies.
