@@ -4,7 +4,8 @@
 usage: sweep_plots.py RESULTS.csv KIND:X:Y [KIND:X:Y ...]
   mean:X:Y    the ensemble mean of Y against X, the seeds' standard deviation as error bars,
               one line per combination of the other axes
-  regime:X:Y  a map in (X, Y): one marker per regime, the most frequent over the seeds
+  regime:X:Y  a map in (X, Y): one marker per regime, the most frequent over the seeds (a grey
+              cross where every case of the point failed)
 Each picture is written beside RESULTS.csv as plot-KIND-X-Y.png. Only cases whose status is
 "done" are drawn.
 """
@@ -52,16 +53,20 @@ def mean_plot(rows, header, x, y, ax):
         ax.legend(fontsize=7)
 
 
-def regime_plot(rows, x, y, ax):
+def regime_plot(rows, x, y, ax, failed=()):
     votes = collections.defaultdict(collections.Counter)
+    for r in failed:  # a point whose every case failed shows as such
+        xv, yv = number(r[x]), number(r[y])
+        if xv is not None and yv is not None:
+            votes[(xv, yv)]["failed"] += 0
     for r in rows:
         xv, yv = number(r[x]), number(r[y])
         if xv is not None and yv is not None and r["regime"]:
             votes[(xv, yv)][r["regime"]] += 1
     shown = set()
     for (xv, yv), count in votes.items():
-        regime = count.most_common(1)[0][0]
-        marker, colour = MARKERS.get(regime, ("D", "tab:purple"))
+        regime = max(count, key=lambda k: (count[k], not k.startswith("failed")))
+        marker, colour = MARKERS.get(regime, ("x", "0.5") if regime.startswith("failed") else ("D", "tab:purple"))
         ax.scatter([xv], [yv], marker=marker, color=colour, s=80, label=None if regime in shown else regime)
         shown.add(regime)
     ax.set_xlabel(x)
@@ -82,7 +87,7 @@ def main():
         kind, x, y = spec.split(":")
         fig, ax = plt.subplots(figsize=(5.5, 4))
         if kind == "regime":
-            regime_plot(done, x, y, ax)
+            regime_plot(done, x, y, ax, [r for r in rows if r["status"] not in ("done", "not_run")])
         else:
             mean_plot(done, header, x, y, ax)
         ax.set_title(f"{os.path.basename(os.path.dirname(os.path.abspath(path)))}: {len(done)} of {len(rows)} cases",
