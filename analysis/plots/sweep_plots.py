@@ -49,6 +49,9 @@ def mean_plot(rows, header, x, y, ax):
         ax.errorbar(xs, means, yerr=stds, marker="o", capsize=3, label=label)
     ax.set_xlabel(x)
     ax.set_ylabel(y)
+    xs = [v for points in lines.values() for v in points]
+    if xs and min(xs) > 0 and max(xs) >= 20 * min(xs):  # a logarithmic range
+        ax.set_xscale("log")
     if any(k for k in lines):
         ax.legend(fontsize=7)
 
