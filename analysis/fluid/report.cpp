@@ -57,7 +57,7 @@ int main(int argc, char** argv)
     const auto umf = minimumFluidization(U, ratio);
     md << "\nU_mf (Ergun's form a U + b U^2 fitted below 0.8 W'/A, meeting the plateau): "
        << (umf ? std::to_string(*umf) + " m/s" : std::string("not found")) << "; the reference band is "
-       << "0.045-0.06 m/s (Wen-Yu 0.0505, Ergun with eps 0.40-0.45 0.049-0.059; verification.md §2.3).\n\n";
+       << "0.045-0.06 m/s (Wen-Yu 0.0505, Ergun with eps 0.40-0.45 0.049-0.059; Wen & Yu 1966, Ergun 1952).\n\n";
 
     // 2. Stability at the extremes: one setting at a time around the reference.
     md << "## Stability at the extremes\n\n"
@@ -119,10 +119,10 @@ int main(int argc, char** argv)
        << "(z = 0.45 m) at the end, i.e. entrained. W' is the buoyant weight for the run's density; the\n"
        << "axial model's dp also carries its wall friction.\n";
 
-    // 3. The drag laws' expansion, against the homogeneous equilibrium of verification.md §2.5.
+    // 3. The drag laws' expansion, against the homogeneous equilibrium of each law.
     md << "\n## Bed expansion of each drag law (U = 0.132 m/s, 3 d filter)\n\n"
        << "The pipe bed, whose top and packed bottom make it inhomogeneous (the periodic homogeneous\n"
-       << "bed of verification.md §2.5 is a test: docs/fluid.md, \"The periodic homogeneous bed\"). eps\n"
+       << "bed is a test: docs/fluid.md, \"The periodic homogeneous bed\"). eps\n"
        << "from the mean max(z + r) over 2 s.\n\n| law | eps (pellet, pipe) | eps (homogeneous, §2.5) | H [cm] "
           "|\n|---|---|---|---|\n";
     const std::pair<const char*, double> laws[] = {{"gidaspow", 0.742}, {"wen_yu", 0.584},    {"di_felice", 0.609},

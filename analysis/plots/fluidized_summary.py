@@ -17,7 +17,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-PAPER_HEIGHT = 0.0480  # m, validation case (paper-methods.md)
+PAPER_HEIGHT = 0.0480  # m, validation case (the study; docs/study.md)
 # The height of a homogeneous bed of the validation case (N = 100, U = 0.132 m/s) at each law's
 # equilibrium void fraction, H = 2.101 cm / (1 - eps) (docs/study.md, "Homogeneous estimates").
 HOMOGENEOUS = {"gidaspow": 0.0815, "ergun": 0.0815, "wen_yu": 0.0504, "tenneti": 0.0469, "tang": 0.0451,

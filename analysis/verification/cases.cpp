@@ -14,7 +14,7 @@ namespace {
 std::filesystem::path gSource = PELLET_SOURCE_DIR;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = std::numbers::pi;
-const std::string kChungOoi = "Chung & Ooi (2011); verification.md 1.3";
+const std::string kChungOoi = "Chung & Ooi, Granular Matter 13 (2011) 643";
 
 Scene load(const std::string& name) { return loadPrepared(gSource / "scenarios/cases/verification" / name, {}, false); }
 
@@ -51,7 +51,7 @@ Pair pairOf(const World& w, bool wall)
 struct Hertz {
     double overlap, force, duration;
 };
-/// Elastic Hertz impact at relative normal speed v (verification.md 1.1, exact).
+/// Elastic Hertz impact at relative normal speed v (Hertz theory, exact).
 Hertz hertz(const Pair& p, double v)
 {
     const double d = std::pow(15.0 * p.mEff * v * v / (16.0 * p.eStar * std::sqrt(p.rEff)), 0.4);
@@ -127,11 +127,11 @@ Results elasticImpact(const std::string& scene, const std::string& bench, bool w
     const Impact got = runImpact(*s.world, 100000);
     Results r;
     r.checks.push_back(
-        rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol, "Hertz, verification.md 1.1"));
+        rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol, "Hertz theory (Johnson, Contact Mechanics, 1985)"));
     r.checks.push_back(
-        rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol, "Hertz, verification.md 1.1"));
+        rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol, "Hertz theory (Johnson, Contact Mechanics, 1985)"));
     r.checks.push_back(
-        rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol, "Hertz, verification.md 1.1"));
+        rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol, "Hertz theory (Johnson, Contact Mechanics, 1985)"));
     r.checks.push_back(rel(bench, "F_max [N] (published)", published.force, got.maxForce, kHertzTol, kChungOoi));
     r.checks.push_back(
         rel(bench, "delta_max [m] (published)", published.overlap, got.maxOverlap, kHertzTol, kChungOoi));
@@ -187,7 +187,7 @@ Results chungOoi2()
 Results chungOoi3()
 {
     // Viscoelastic damping reproduces e to 1e-7 in the continuous ODE and the non-attractive
-    // (Thornton 2013) one to 1e-3 for e <= 0.9 (verification.md 1.2): 1e-3 is the bound.
+    // (Thornton 2013) one to 1e-3 for e <= 0.9 (Thornton, Cummins & Cleary 2013): 1e-3 is the bound.
     Results r;
     for (auto damping : {NormalDamping::Viscoelastic, NormalDamping::NonAttractive}) {
         const std::string name = damping == NormalDamping::Viscoelastic ? "viscoelastic" : "non-attractive";
@@ -213,7 +213,7 @@ Results chungOoi3()
                 if (damping == NormalDamping::NonAttractive && e > 0.9 && e < 1.0) continue;
                 r.checks.push_back(abs("Chung & Ooi 3, " + name + ", v = " + std::to_string(v).substr(0, 4) + " m/s",
                                        "restitution for e = " + std::to_string(e).substr(0, 3), e, measured, 1e-3,
-                                       "requested value; verification.md 1.2"));
+                                       "requested value; the Tsuji et al. (1992) damping is exact for it"));
             }
         }
         r.curves.push_back(c);
@@ -245,9 +245,9 @@ Results chungOoi4()
         if (!sliding || deg < 40) continue; // 35 deg is on the edge of the branch (32.5 deg)
         // 1 %: the bound for the gross-sliding branch (rigid-body theory).
         r.checks.push_back(rel("Chung & Ooi 4, " + std::to_string(int(deg)) + " deg", "e_t", etTheory, etMeasured, 0.01,
-                               "rigid-body sliding, verification.md 1.3"));
+                               "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
         r.checks.push_back(rel("Chung & Ooi 4, " + std::to_string(int(deg)) + " deg", "omega' [rad/s]", spinTheory,
-                               got.omega[0].y, 0.01, "rigid-body sliding, verification.md 1.3"));
+                               got.omega[0].y, 0.01, "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
     }
     r.curves.push_back(et);
     r.curves.push_back(spin);
@@ -277,9 +277,9 @@ Results chungOoi5()
         if (!sliding) continue;
         const std::string b = "Chung & Ooi 5, psi = " + std::to_string(int(psi));
         r.checks.push_back(
-            rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01, "rigid-body sliding, verification.md 1.3"));
+            rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01, "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
         r.checks.push_back(
-            rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01, "rigid-body sliding, verification.md 1.3"));
+            rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01, "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
     }
     r.curves.push_back(recoil);
     r.curves.push_back(spin);
@@ -305,7 +305,7 @@ Results spinningImpact(const std::string& scene, const std::string& bench, const
         c.expected.push_back(x < 1.0 ? x - 1.0 : kNaN);
         if (x >= 0.75) continue; // near x = 1 the sliding branch meets the compliant one
         r.checks.push_back(rel(bench + ", x = " + std::to_string(x).substr(0, 3), "beta_t", x - 1.0, beta, 0.01,
-                               "rigid-body sliding, verification.md 1.3"));
+                               "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
     }
     r.curves.push_back(c);
     return r;
@@ -326,7 +326,7 @@ Results chungOoi7()
         const std::string b = "Chung & Ooi 7, omega = " + std::to_string(w0).substr(0, 4) + " rad/s";
         // No slip at the contact: spins unchanged and no tangential velocity, to round-off.
         r.checks.push_back(
-            rel(b, "omega'", w0, got.omega[0].z, 1e-9, "equal contact-point velocities, verification.md 1.3"));
+            rel(b, "omega'", w0, got.omega[0].z, 1e-9, "equal contact-point velocities (Chung & Ooi 2011, test 7)"));
         r.checks.push_back(abs(b, "V_t' [m/s]", 0.0, got.v[0].y, 1e-12, "equal contact-point velocities"));
         r.checks.push_back(abs(b, "normal restitution", 0.5, (got.v[0].x - got.v[1].x) / 0.4, 1e-3, "requested e"));
     }
@@ -360,8 +360,8 @@ Results slidingToRolling()
         const std::string b = "sliding to rolling, dt = " + std::to_string(dt).substr(0, 7) +
                               " s, nu = " + std::to_string(nu).substr(0, 4);
         r.checks.push_back(
-            rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01, "verification.md 1.6"));
-        r.checks.push_back(rel(b, "t_roll [s]", tRoll, rolledAt, 0.01, "verification.md 1.6"));
+            rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01, "rigid-body theory: a sphere sliding on a plane"));
+        r.checks.push_back(rel(b, "t_roll [s]", tRoll, rolledAt, 0.01, "rigid-body theory: a sphere sliding on a plane"));
     }
     return r;
 }
@@ -599,7 +599,7 @@ Results janssen(bool quick)
     r.checks.push_back(abs("Janssen, D = 10 d, mu = 0.5",
                            "share of the weight added from 1000 to 3000 spheres carried by the wall",
                            wallShare(c.expected), wallShare(c.measured), 0.05,
-                           "saturation of the base load, verification.md 1.7 (Janssen with the fitted K)"));
+                           "saturation of the base load (Janssen 1895, with the fitted K)"));
     for (std::size_t k = 0; k < K.size(); ++k)
         // One K describes all fills: each within 20 % of the mean (the DEM tube is only 10 d wide).
         r.checks.push_back(rel("Janssen, D = 10 d, mu = 0.5, N = " + std::to_string(1000 * (k + 1)), "fitted K", mean,

@@ -21,7 +21,7 @@ struct ContactEstimate {
 };
 
 // Elastic impact at normal speed v: delta_max = (15 m* v^2 / (16 E* sqrt(R*)))^(2/5),
-// t_c = 2.9433 delta_max / v (verification.md 1.1); linear law: t_c = pi sqrt(m*/k).
+// t_c = 2.9433 delta_max / v (Hertz theory; Johnson, Contact Mechanics, 1985); linear law: t_c = pi sqrt(m*/k).
 ContactEstimate impact(const ContactModel& model, const PairCoefficients& c, double rEff, double mEff, double v,
                        double d)
 {

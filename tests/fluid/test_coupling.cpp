@@ -1,5 +1,5 @@
 // Coupled runs through the scene loader: a single sphere settling at the Schiller-Naumann
-// terminal velocity (verification.md §2.1), a fluidized bed whose pressure drop carries its
+// terminal velocity (Schiller & Naumann 1933), a fluidized bed whose pressure drop carries its
 // buoyant weight (§2.2), and the momentum exchange cancelling to round-off.
 #include "fluid_cases.hpp"
 #include "fluid_scenes.hpp"
@@ -75,7 +75,7 @@ material = "glass"
 
 TEST(FluidCoupling, SingleSphereReachesTheSchillerNaumannTerminalVelocity)
 {
-    // verification.md §2.1: d = 5.88 mm, 2330 kg/m^3 in water, U_t = 0.4822 m/s (Re_t = 2835,
+    // Schiller-Naumann terminal velocity: d = 5.88 mm, 2330 kg/m^3 in water, U_t = 0.4822 m/s (Re_t = 2835,
     // C_D = 0.44). A wide box (10 d), fluid at rest, filter of 3 d so that eps ~ 1 at the sphere.
     const std::string text = kMaterials + test::oneSphere(0.55, 2.94e-3, false) + R"(
 [fluid]
@@ -101,7 +101,7 @@ duration = 0.9
 
 TEST(FluidCoupling, FluidizedBedPressureDropCarriesTheBuoyantWeight)
 {
-    // verification.md §2.2: above U_mf, dp A = W' (274 Pa for 100 spheres of 5.88 mm); the
+    // Above U_mf, dp A = W' (274 Pa for 100 spheres of 5.88 mm); the
     // exchanged drag cancels to round-off every step. Mean over the last second of 1.5 s held.
     fluidcases::BedVariant v;
     v.label = "bed";
@@ -194,7 +194,7 @@ duration = 1e-3
 
 TEST(FluidCoupling, FrozenBedPressureDropFollowsErgun)
 {
-    // verification.md §2.2: dp/L = 150 mu (1-eps)^2 U/(eps^3 d^2) + 1.75 rho (1-eps) U^2/(eps^3 d),
+    // Ergun (1952): dp/L = 150 mu (1-eps)^2 U/(eps^3 d^2) + 1.75 rho (1-eps) U^2/(eps^3 d),
     // here with the Ergun drag law itself: the test checks the chain deposit -> eps -> drag ->
     // exchange -> layer balance -> dp. The filter is 4 d wide: with b = d and 3 d each sphere
     // sees too much of its own volume and dp exceeds Ergun by 16-23 % and 5-9 % (docs/fluid.md).
@@ -212,7 +212,7 @@ TEST(FluidCoupling, FrozenBedPressureDropFollowsErgun)
 
 TEST(FluidCoupling, MinimumFluidizationFromThePressureDropCurve)
 {
-    // verification.md §2.3: U_mf about 0.045-0.06 m/s for 5.88 mm (Wen-Yu 0.0505; Ergun with
+    // Minimum fluidization: U_mf about 0.045-0.06 m/s for 5.88 mm (Wen-Yu 0.0505; Ergun with
     // eps_mf 0.40-0.45). The reference bed packs looser (eps 0.49 from its height, Ergun then
     // gives 0.069), so the test allows up to 0.065; docs/fluid-verification.md has the curve.
     std::vector<double> U, ratio;
@@ -298,7 +298,7 @@ duration = 0.05
 namespace {
 
 /// The superficial slip U_s at which a homogeneous bed of void fraction eps is in equilibrium
-/// under the law (verification.md §2.5): 3 pi mu d Fhat(eps, rho d U_s / mu) U_s = eps W'.
+/// under the law (docs/fluid.md, "The periodic homogeneous bed"): 3 pi mu d Fhat(eps, rho d U_s / mu) U_s = eps W'.
 double equilibriumSlip(const fluid::DragLaw& law, double eps)
 {
     const double d = 5.88e-3, mu = 1e-3, rho = 1000.0;
@@ -320,7 +320,7 @@ double equilibriumSlip(const fluid::DragLaw& law, double eps)
 
 } // namespace
 
-// verification.md §2.5: a periodic, wall-free bed at the void fraction a drag law implies for
+// docs/fluid.md, "The periodic homogeneous bed": a periodic, wall-free bed at the void fraction a drag law implies for
 // U = 0.132 m/s carries itself at that U: its mean particle velocity stays near zero. The bed's
 // measured superficial slip U - eps <v_z> is turned back into the void fraction the law would put
 // it at, which must be the table's within 2 %. A box of 8 x 8 x 16 diameters, cells of about d/2,
@@ -341,7 +341,7 @@ TEST(FluidCoupling, PeriodicHomogeneousBedSitsAtTheDragLawsEquilibrium)
     // homogeneous by the box-wide one.
     struct Law {
         const char* name;
-        double eps;    ///< verification.md §2.5
+        double eps;    ///< docs/fluid.md, "The periodic homogeneous bed"
         double filter; ///< [m]
         const char* modelType = "A";
     };
@@ -359,7 +359,7 @@ TEST(FluidCoupling, PeriodicHomogeneousBedSitsAtTheDragLawsEquilibrium)
     const double width = 0.048, height = 0.096, d = 5.88e-3, U = 0.132;
     for (const auto& [name, table, filter, modelType] : laws) {
         const fluid::DragLaw& law = *fluid::findDragLaw(name);
-        EXPECT_NEAR(equilibriumSlip(law, table), U, 0.01 * U) << name << ": the law against verification.md §2.5";
+        EXPECT_NEAR(equilibriumSlip(law, table), U, 0.01 * U) << name << ": the law against its homogeneous equilibrium";
         // N spheres for the table's eps on a lattice (jittered, so the bed does not start ordered).
         const int count = int(std::lround((1.0 - table) * width * width * height / (pi / 6.0 * d * d * d)));
         const double eps = 1.0 - count * pi / 6.0 * d * d * d / (width * width * height);

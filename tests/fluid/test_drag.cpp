@@ -66,7 +66,8 @@ TEST(DragLaws, EveryBuiltinLawMatchesTheGoldenTable)
 
 TEST(DragLaws, SelectedGridValuesOfTheReference)
 {
-    // verification.md §3.3, "Selected grid values" (four significant digits).
+    // values of the reference table's full grids (four significant digits; drag_golden.py
+    // reproduces them).
     struct Case {
         const char* law;
         double eps, re, fhat;

@@ -1,5 +1,5 @@
 // Grid and void fraction: exact areas and volumes, the open volume of the pipe, and every
-// scheme's conservation of the particles' volume (verification.md §2.1, last point).
+// scheme's conservation of the particles' volume (a deposit must conserve the particles' volume).
 #include "coupling.hpp"
 #include "geometry.hpp"
 #include "pellet/engine/world.hpp"

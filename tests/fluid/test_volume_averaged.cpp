@@ -287,7 +287,7 @@ INSTANTIATE_TEST_SUITE_P(KEpsilon, TurbulentPipe,
 // A frozen bed of 1 mm spheres in a viscous liquid (mu = 0.1 Pa s): the drag rate beta dt_f/(rho
 // eps) is about 3, past the explicit limit of 2. With the drag's dependence on u implicit the
 // predictor converges in a third of the GMRES iterations and the pressure drop is Ergun's
-// (verification.md §2.2; the Ergun law itself, a 4 d filter as in the plug test).
+// (Ergun, Chem. Eng. Prog. 48 (1952) 89; the Ergun law itself, a 4 d filter as in the plug test).
 TEST(VolumeAveraged, ImplicitDragCarriesAStiffFrozenBed)
 {
     auto run = [](bool implicit, const std::string& exchange = "particle_drag", const std::string& extra = "") {

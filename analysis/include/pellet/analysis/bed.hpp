@@ -33,7 +33,7 @@ struct MeanStd {
 };
 MeanStd meanStd(const std::vector<double>& values);
 
-/// The wall loads of the study (paper-methods.md, "Contact forces"), as the support the walls
+/// The wall loads of the study (docs/study.md), as the support the walls
 /// give the bed (minus the loads they receive): F_zb from the bottom plane; from the lateral
 /// cylinder the total normal push F_nw, the tangential force F_tw (magnitude) and its vertical
 /// part F_zw. Averaged over the samples with time >= from.
