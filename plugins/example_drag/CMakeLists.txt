@@ -8,5 +8,5 @@ project(example_drag LANGUAGES C)
 find_package(pellet 0.1 CONFIG REQUIRED)
 
 add_library(example_drag MODULE example_drag.c)
-target_link_libraries(example_drag PRIVATE pellet::drag_abi)
+target_link_libraries(example_drag PRIVATE pellet::drag_abi m) # libm: the law calls pow()
 target_compile_options(example_drag PRIVATE -Wall -Wextra -O2)

@@ -9,6 +9,7 @@
 #include "sweep_plan.hpp"
 
 #include "pellet/analysis/output_file.hpp"
+#include "pellet/fluid/drag.hpp"
 
 #include "pellet/plugins/builtin.hpp"
 
@@ -236,6 +237,16 @@ void printInfo(bool markdown, bool sweepKeys)
         for (const auto& [name, f] : it->second.all())
             table(markdown ? std::string(key) + " = \"" + name + "\"" : name, f.doc, f.params);
     }
+    if (markdown)
+        std::cout << "\n## `[fluid] drag`: the built-in drag laws (docs/fluid.md, \"Drag laws\")\n\n"
+                     "| `drag` | validity and source |\n|---|---|\n";
+    else
+        std::cout << "\ndrag laws ([fluid] drag = ...; or a user's library, drag_library = ...):\n";
+    for (const auto& law : fluid::builtinDragLaws())
+        if (markdown)
+            std::cout << "| `" << law.name << "` | " << law.doc << " |\n";
+        else
+            std::cout << "  " << std::left << std::setw(18) << law.name << law.doc << "\n";
 }
 
 void onSignal(int) { stopRequested() = true; }
@@ -368,6 +379,11 @@ int run(const std::string& path, const std::string& out, const std::string& rest
                                                      : "interrupted")
             << ",\"message\":" << json(o.message) << ",\"steps\":" << w.step << ",\"wall_seconds\":" << o.wallSeconds
             << ",\"state_hash\":\"" << hex(w.stateHash()) << "\"}" << std::endl;
+    // A log that could not be written whole (a full disk) is an error of its own.
+    if (!logPath.empty() && !log) {
+        std::cerr << "error: cannot write the log file " << logPath << " (the disk is full or it is not writable)\n";
+        if (o.status == RunStatus::Completed) return 1;
+    }
     switch (o.status) {
     case RunStatus::Completed:
         return 0;

@@ -268,4 +268,9 @@ TEST(Cli, AFailedWriteLeavesNoDamagedFileUnderItsFinalName)
     EXPECT_EQ(a.code, 1) << a.out;
     EXPECT_EQ(readAll(dir.path / "p.h5.analysis.json"), report);
     EXPECT_FALSE(std::filesystem::exists(dir.path / "p.h5.analysis.json.partial"));
+
+    // A log on a full device: the run is not called a success.
+    const Result log = shell("run " + pipe.string() + short_ + " --log /dev/full", dir.path);
+    EXPECT_EQ(log.code, 1) << log.out;
+    EXPECT_NE(log.out.find("cannot write the log file /dev/full"), std::string::npos) << log.out;
 }

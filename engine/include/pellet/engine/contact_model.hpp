@@ -5,7 +5,7 @@
 /// gives the requested restitution), the Mindlin-type tangential spring with Coulomb limit,
 /// and an optional rolling resistance. Equations and sources: docs/contact-models.md.
 ///
-/// The per-contact functions below are inline so that the batched kernels in contacts.cpp
+/// The per-contact functions below are inline so that the batched kernels (contact_forces.cpp)
 /// are compiled once per combination of parts and contain no indirect call per contact.
 
 #include "pellet/engine/material.hpp"

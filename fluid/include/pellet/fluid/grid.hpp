@@ -78,7 +78,6 @@ public:
     /// Axial slabs: layer of cell c counted from the inlet, and the number of layers.
     int layer(std::size_t c) const { return mIjk[c][2]; }
     int layers() const { return mLayers; }
-    double layerBottom(int l) const { return mRegion.zMin + l * mH; }
 
 private:
     void computeWalls(int nx, int ny);
