@@ -89,7 +89,7 @@ void printScales(std::ostream& o, const Scene& sc)
 /// wall its wall slot (~130 B); with an output, a snapshot's contact table (72 B a touching
 /// pair, at most the listed ones); and 16 MiB of threads and file caches. Measured (2 cores,
 /// one thread): 2 spheres 57.5 MiB estimated, 46 MiB peak; the 50 000-sphere box bed with its
-/// output 137.7 MiB estimated, 112 MiB peak.
+/// output 137.7 MiB estimated, 112 MiB peak; the 200 000-sphere bed (2 threads) 376.7 and 313.
 double memoryEstimate(const Scene& sc)
 {
     const World& w = *sc.world;
