@@ -193,6 +193,9 @@ void AggregationMultigrid::sweep(Level& L, bool forward)
     }
 }
 
+/// The coarse correction's factor (multigrid.hpp).
+constexpr double kOvercorrection = 1.5;
+
 void AggregationMultigrid::cycle(std::size_t l)
 {
     Level& L = mLevels[l];
@@ -221,7 +224,7 @@ void AggregationMultigrid::cycle(std::size_t l)
         kLightInlineMax);
     cycle(l + 1);
     forEachIndex(
-        L.size(), [&](std::size_t c) { L.z[c] += C.z[std::size_t(L.parent[c])]; }, kLightInlineMax);
+        L.size(), [&](std::size_t c) { L.z[c] += kOvercorrection * C.z[std::size_t(L.parent[c])]; }, kLightInlineMax);
     sweep(L, false);
 }
 

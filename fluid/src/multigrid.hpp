@@ -9,7 +9,13 @@
 // coloured by the parity of i + j + k, so that each colour's updates are independent and run
 // in parallel, the same bits on any number of threads) before the coarse correction, red then
 // black, and one after, black then red, which keeps the cycle symmetric, as PCG needs; the
-// coarsest level (at most a few hundred cells) is solved by a dense Cholesky factor.
+// coarsest level (at most a few hundred cells) is solved by a dense Cholesky factor. The coarse
+// correction is over-corrected by 1.5: a piecewise-constant prolongation leaves the coarse
+// correction too small (its Galerkin operator is stiffer than the smooth error it corrects;
+// Braess, Computing 54 (1995) 1; Blaheta, Numer. Lin. Alg. Appl. 1986), and a scalar factor in
+// (0, 2) keeps the symmetric cycle positive definite. Measured (CFDEM scene, one thread): PCG
+// iterations 19.8 / 19.6 / 27.9 -> 12.7 / 12.1 / 14.6 on cells of d/2, d/3, d/4
+// (analysis/bench/results/2026-12-21-multigrid-overcorrection.md).
 #include "pellet/fluid/grid.hpp"
 
 #include <array>
