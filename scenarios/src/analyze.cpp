@@ -1,6 +1,7 @@
 #include "analyze.hpp"
 
 #include "json.hpp"
+#include "write_whole.hpp"
 
 #include "pellet/analysis/bed.hpp"
 #include "pellet/analysis/profiles.hpp"
@@ -31,24 +32,6 @@ std::filesystem::path executableDir()
     std::error_code ec;
     const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
     return ec ? std::filesystem::path(".") : exe.parent_path();
-}
-
-/// Writes text under a temporary name and renames it into place once it is whole: a full disk
-/// leaves the earlier file (if any) and an error, never a truncated file under the final name.
-void writeWholeFile(const std::string& path, const std::string& text)
-{
-    const std::string partial = path + ".partial";
-    {
-        std::ofstream out(partial, std::ios::binary);
-        out << text;
-        out.flush();
-        if (!out) {
-            std::error_code ec;
-            std::filesystem::remove(partial, ec);
-            throw std::runtime_error(path + ": cannot write the analysis (disk full or not writable)");
-        }
-    }
-    std::filesystem::rename(partial, path);
 }
 
 /// What every section reads: the file, its snapshots and the window.

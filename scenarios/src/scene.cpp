@@ -25,12 +25,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-ParamSpec optionalParam(ParamSpec s)
-{
-    s.optional = true;
-    return s;
-}
-
 // ---------------------------------------------------------------------------------------------
 // Declarations of the scene's own tables
 
@@ -279,8 +273,8 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     if (const toml::node* n = st.get("name");
         n && (scene.name.size() > 200 || scene.name.find_first_of("/\\") != std::string::npos))
         fail(sw, n->source(), "name",
-             "a name of " + std::to_string(scene.name.size()) +
-                 " characters" + (scene.name.find_first_of("/\\") != std::string::npos ? " with a slash" : "") +
+             "a name of " + std::to_string(scene.name.size()) + " characters" +
+                 (scene.name.find_first_of("/\\") != std::string::npos ? " with a slash" : "") +
                  " cannot name the default output files: at most 200 characters, no slashes");
     const auto seed = std::uint64_t(sp.integer("seed"));
 

@@ -3,6 +3,7 @@
 #include "analyze.hpp"
 #include "session.hpp"
 #include "sweep_case.hpp"
+#include "write_whole.hpp"
 
 #ifdef PELLET_WITH_MPI
 #include <mpi.h>
@@ -192,19 +193,6 @@ std::string duration(double seconds)
     return s.str();
 }
 
-/// Writes text under a temporary name and renames it into place.
-void writeWhole(const std::filesystem::path& path, const std::string& text)
-{
-    const auto partial = path.string() + ".partial";
-    {
-        std::ofstream out(partial, std::ios::binary);
-        out << text;
-        out.flush();
-        if (!out) throw std::runtime_error(path.string() + ": cannot write (disk full or not writable)");
-    }
-    std::filesystem::rename(partial, path);
-}
-
 /// results.csv, .json and .md: one row per case, in the order of the plan.
 void writeResults(const SweepPlan& plan, const std::filesystem::path& out, const std::vector<CaseResult>& results)
 {
@@ -233,9 +221,9 @@ void writeResults(const SweepPlan& plan, const std::filesystem::path& out, const
         md << "\n";
     }
     js << "]}\n";
-    writeWhole(out / "results.csv", csv.str());
-    writeWhole(out / "results.json", js.str());
-    writeWhole(out / "results.md", md.str());
+    writeWholeFile(out / "results.csv", csv.str());
+    writeWholeFile(out / "results.json", js.str());
+    writeWholeFile(out / "results.md", md.str());
 }
 
 /// A rough CPU-time estimate of one case from this machine's measured rates (docs/sweeps.md):

@@ -2,6 +2,7 @@
 
 #include "analyze.hpp"
 #include "overrides.hpp"
+#include "write_whole.hpp"
 
 #include <toml++/toml.h>
 
@@ -64,19 +65,6 @@ std::string readText(const std::filesystem::path& p)
     std::ostringstream s;
     s << in.rdbuf();
     return s.str();
-}
-
-/// Text under a temporary name, renamed into place once whole.
-void writeWhole(const std::filesystem::path& path, const std::string& text)
-{
-    const auto partial = path.string() + ".partial";
-    {
-        std::ofstream out(partial, std::ios::binary);
-        out << text;
-        out.flush();
-        if (!out) throw std::runtime_error(path.string() + ": cannot write (disk full or not writable)");
-    }
-    std::filesystem::rename(partial, path);
 }
 
 /// The line a failed child explained itself with: its last "error:" line, else its last line.
@@ -209,7 +197,7 @@ std::optional<CaseResult> CaseRunner::prepare(std::size_t index) const
                              " of " + mPlan.file.string() + "): give another --out, or remove the folder");
     } else {
         std::filesystem::create_directories(dir);
-        writeWhole(recordPath, record.str());
+        writeWholeFile(recordPath, record.str());
     }
     std::ifstream result(dir / "result.csv");
     std::string header, line;
@@ -267,7 +255,8 @@ CaseResult CaseRunner::run(std::size_t index, const std::atomic<bool>& stop) con
         }
     }
     if (r.status != "interrupted")
-        writeWhole(dir / "result.csv", csvLine(resultColumns(mPlan)) + "\n" + csvLine(resultFields(mPlan, r)) + "\n");
+        writeWholeFile(dir / "result.csv",
+                       csvLine(resultColumns(mPlan)) + "\n" + csvLine(resultFields(mPlan, r)) + "\n");
     return r;
 }
 

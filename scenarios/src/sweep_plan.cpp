@@ -19,12 +19,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-ParamSpec optionalParam(ParamSpec s)
-{
-    s.optional = true;
-    return s;
-}
-
 std::vector<ParamSpec> sweepParams()
 {
     ParamSpec set = stringParam("set", "", std::nullopt);

@@ -26,6 +26,13 @@ struct Where {
 /// is named as such).
 [[noreturn]] void fail(const Where& w, const toml::source_region& at, const std::string& key, const std::string& why);
 
+/// The declaration s of a key that may be absent although it has no default.
+inline ParamSpec optionalParam(ParamSpec s)
+{
+    s.optional = true;
+    return s;
+}
+
 /// The shortest text that reads back as v (0.5000001 stays 0.5000001).
 std::string exactText(double v);
 

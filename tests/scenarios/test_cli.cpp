@@ -20,10 +20,15 @@ struct Result {
     std::string out;
 };
 
-Result shell(const std::string& args, const std::filesystem::path& cwd = {})
+/// pellet with args in cwd; with fileSizeKib > 0 under that file-size limit (ulimit -f): every
+/// write beyond it fails with EFBIG, as on a full disk.
+Result shell(const std::string& args, const std::filesystem::path& cwd = {}, int fileSizeKib = 0)
 {
+    const std::string pellet = std::string(PELLET_BINARY) + " " + args;
     const std::string cmd =
-        (cwd.empty() ? "" : "cd '" + cwd.string() + "' && ") + std::string(PELLET_BINARY) + " " + args + " 2>&1";
+        (cwd.empty() ? "" : "cd '" + cwd.string() + "' && ") +
+        (fileSizeKib > 0 ? "bash -c 'ulimit -f " + std::to_string(fileSizeKib) + "; exec " + pellet + "'" : pellet) +
+        " 2>&1";
     std::FILE* p = popen(cmd.c_str(), "r");
     std::string out;
     char buf[4096];
@@ -215,24 +220,6 @@ TEST(Cli, TheSidecarGoesWithItsOutput)
     EXPECT_FALSE(std::filesystem::exists(out.string() + ".xdmf"));
 }
 
-namespace {
-
-/// pellet under a file-size limit of `kib` KiB (ulimit -f): every write beyond it fails with
-/// EFBIG, as on a full disk.
-Result limited(int kib, const std::string& args, const std::filesystem::path& cwd)
-{
-    const std::string cmd = "cd '" + cwd.string() + "' && bash -c 'ulimit -f " + std::to_string(kib) + "; exec " +
-                            std::string(PELLET_BINARY) + " " + args + "' 2>&1";
-    std::FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    char buf[4096];
-    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-    const int status = pclose(p);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
-
-} // namespace
-
 // Writes that fail (a full disk, here a file-size limit) end the run with a message and a
 // non-zero exit: the output stays *.partial, the last whole checkpoint stays, and an analysis
 // that cannot be written leaves the earlier one.
@@ -244,7 +231,7 @@ TEST(Cli, AFailedWriteLeavesNoDamagedFileUnderItsFinalName)
     const auto checkpoint = dir.path / "a.checkpoint.h5";
     const std::string good = readAll(checkpoint);
     ASSERT_GT(good.size(), 100u * 1024u); // larger than the limit below
-    const Result r = limited(100, "run " + pour.string() + " --quiet --out a.h5", dir.path);
+    const Result r = shell("run " + pour.string() + " --quiet --out a.h5", dir.path, 100);
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("is kept"), std::string::npos) << r.out;
     EXPECT_EQ(readAll(checkpoint), good); // the previous checkpoint, byte for byte
@@ -254,7 +241,7 @@ TEST(Cli, AFailedWriteLeavesNoDamagedFileUnderItsFinalName)
 
     const auto pipe = pellet::test::sourceDir() / "scenarios/cases/pipe_settle.toml";
     const std::string short_ = " --quiet --set stage.0.duration=0.01 --set insert.0.count=50 --out p.h5";
-    const Result out = limited(16, "run " + pipe.string() + short_, dir.path);
+    const Result out = shell("run " + pipe.string() + short_, dir.path, 16);
     EXPECT_EQ(out.code, 1) << out.out;
     EXPECT_NE(out.out.find("cannot write"), std::string::npos) << out.out;
     EXPECT_FALSE(std::filesystem::exists(dir.path / "p.h5"));
@@ -264,7 +251,7 @@ TEST(Cli, AFailedWriteLeavesNoDamagedFileUnderItsFinalName)
     ASSERT_EQ(shell("analyze p.h5", dir.path).code, 0);
     const std::string report = readAll(dir.path / "p.h5.analysis.json");
     ASSERT_GT(report.size(), 2048u);
-    const Result a = limited(2, "analyze p.h5", dir.path);
+    const Result a = shell("analyze p.h5", dir.path, 2);
     EXPECT_EQ(a.code, 1) << a.out;
     EXPECT_EQ(readAll(dir.path / "p.h5.analysis.json"), report);
     EXPECT_FALSE(std::filesystem::exists(dir.path / "p.h5.analysis.json.partial"));
