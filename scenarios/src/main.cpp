@@ -3,6 +3,7 @@
 // 130 interrupted, 1 any other error.
 
 #include "analyze.hpp"
+#include "duration.hpp"
 #include "json.hpp"
 #include "session.hpp"
 #include "sweep.hpp"
@@ -39,18 +40,6 @@ std::string hex(std::uint64_t h)
 {
     std::ostringstream s;
     s << std::hex << std::setw(16) << std::setfill('0') << h;
-    return s.str();
-}
-
-std::string duration(double seconds)
-{
-    std::ostringstream s;
-    if (seconds < 120)
-        s << std::fixed << std::setprecision(0) << seconds << " s";
-    else if (seconds < 7200)
-        s << std::fixed << std::setprecision(1) << seconds / 60 << " min";
-    else
-        s << std::fixed << std::setprecision(1) << seconds / 3600 << " h";
     return s.str();
 }
 
@@ -309,7 +298,8 @@ int run(const std::string& path, const std::string& out, const std::string& rest
         if (!quiet)
             std::cerr << std::setprecision(4) << "[pellet] " << p.stage << "  t = " << p.time << " s (stage ends by "
                       << p.stageEnd << " s)  step " << p.step << "  " << std::setprecision(3) << p.stepsPerSecond
-                      << " steps/s  KE " << p.kineticEnergy << " J  ETA " << duration(p.etaSeconds) << std::endl;
+                      << " steps/s  KE " << p.kineticEnergy << " J  ETA " << cli::durationText(p.etaSeconds)
+                      << std::endl;
         if (log)
             log << "{\"event\":\"progress\",\"stage\":" << json(p.stage) << ",\"time\":" << p.time
                 << ",\"step\":" << p.step << ",\"steps_per_second\":" << p.stepsPerSecond

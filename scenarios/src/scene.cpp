@@ -10,7 +10,6 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -163,15 +162,6 @@ void checkPlacement(const World& w, const std::string& file)
     if (!deep.empty()) std::cerr << "warning: " << file << ": " << deep << "\n";
 }
 
-std::string readFile(const std::filesystem::path& path)
-{
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw SceneError(path.string() + ": cannot open the scene file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 } // namespace
 
 std::string closestMatch(const std::string& word, const std::vector<std::string>& candidates)
@@ -215,7 +205,7 @@ std::vector<TableDoc> sceneTables()
 
 Scene loadScene(const std::filesystem::path& path, const Registry& registry, const LoadOptions& options)
 {
-    return loadSceneText(readFile(path), path, registry, options);
+    return loadSceneText(readTextFile(path, "scene"), path, registry, options);
 }
 
 Scene loadSceneText(std::string text, const std::filesystem::path& path, const Registry& registry,
@@ -225,15 +215,7 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     scene.path = path;
     scene.text = std::move(text);
     const std::string file = path.string();
-    toml::table root;
-    try {
-        root = toml::parse(scene.text, std::string_view{file});
-    } catch (const toml::parse_error& e) {
-        std::ostringstream s;
-        s << file << ':' << e.source().begin.line << ':' << e.source().begin.column
-          << ": syntax error: " << e.description();
-        throw SceneError(s.str());
-    }
+    toml::table root = parseToml(scene.text, file);
     if (!options.overrides.empty()) {
         scene.text += "\n# Set on the command line (pellet run --set), over the keys above:\n";
         for (const auto& [key, value] : options.overrides) {

@@ -1,6 +1,7 @@
 #include "sweep.hpp"
 
 #include "analyze.hpp"
+#include "duration.hpp"
 #include "session.hpp"
 #include "sweep_case.hpp"
 #include "write_whole.hpp"
@@ -16,12 +17,10 @@
 #include <csignal>
 #include <cstdlib>
 #include <deque>
-#include <fstream>
 #include <functional>
 #include <iomanip>
 #include <iostream>
 #include <memory>
-#include <mutex>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -180,19 +179,6 @@ private:
     int mRemoteRunning = mRanks.rank == 0 ? mRanks.size - 1 : 0; ///< ranks that have not said they are done
 };
 
-std::string duration(double seconds)
-{
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(seconds < 120 ? 0 : 1);
-    if (seconds < 120)
-        s << seconds << " s";
-    else if (seconds < 7200)
-        s << seconds / 60 << " min";
-    else
-        s << seconds / 3600 << " h";
-    return s.str();
-}
-
 /// results.csv, .json and .md: one row per case, in the order of the plan.
 void writeResults(const SweepPlan& plan, const std::filesystem::path& out, const std::vector<CaseResult>& results)
 {
@@ -267,7 +253,7 @@ int dryRun(const SweepPlan& plan)
         std::cout << "  " << c.id;
         for (std::size_t k = 0; k < plan.columns.size(); ++k)
             std::cout << "  " << plan.columns[k] << "=" << c.values[k];
-        std::cout << "  (about " << duration(s) << " CPU)\n   ";
+        std::cout << "  (about " << durationText(s) << " CPU)\n   ";
         for (const auto& [k, v] : c.overrides) std::cout << " --set " << k << "=" << v;
         std::cout << "\n";
     }
@@ -380,9 +366,9 @@ int sweep(const SweepOptions& o)
         ++finished;
         failed += r.status != "done";
         const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        std::cerr << "[sweep] " << plan.cases[r.index].id << " " << r.status << " in " << duration(r.wallSeconds)
+        std::cerr << "[sweep] " << plan.cases[r.index].id << " " << r.status << " in " << durationText(r.wallSeconds)
                   << (r.status == "done" ? "" : ": " + r.message) << "  (" << finished << "/" << toRun << ", " << failed
-                  << " failed, ETA " << duration(elapsed / double(finished) * double(toRun - finished)) << ")"
+                  << " failed, ETA " << durationText(elapsed / double(finished) * double(toRun - finished)) << ")"
                   << std::endl;
         writeResults(plan, out, results); // a table of what is finished, whenever the sweep stops
     });

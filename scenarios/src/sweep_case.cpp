@@ -2,6 +2,7 @@
 
 #include "analyze.hpp"
 #include "overrides.hpp"
+#include "table_check.hpp"
 #include "write_whole.hpp"
 
 #include <toml++/toml.h>
@@ -237,13 +238,13 @@ CaseResult CaseRunner::run(std::size_t index, const std::atomic<bool>& stop) con
                                                "analyze",
                                                out.string(),
                                                "--window",
-                                               number(mPlan.analysis.window),
+                                               exactText(mPlan.analysis.window),
                                                "--height",
                                                mPlan.analysis.height,
                                                "--gravity",
-                                               number(mPlan.analysis.gravity),
+                                               exactText(mPlan.analysis.gravity),
                                                "--fluid-density",
-                                               number(fluidDensity(mPlan, c))};
+                                               exactText(fluidDensity(mPlan, c))};
         const int code = spawnAndWait(analyze, dir / "analyze.txt");
         std::ifstream csv(out.string() + ".analysis.csv");
         std::string header, line;

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
@@ -346,26 +345,12 @@ std::vector<TableDoc> sweepTables()
             {"[[plot]]", "a picture of results.csv", plotParams()}};
 }
 
-SweepPlan loadSweep(const std::filesystem::path& file)
-{
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw SceneError(file.string() + ": cannot open the sweep file");
-    std::ostringstream s;
-    s << in.rdbuf();
-    return loadSweepText(s.str(), file);
-}
+SweepPlan loadSweep(const std::filesystem::path& file) { return loadSweepText(readTextFile(file, "sweep"), file); }
 
 SweepPlan loadSweepText(const std::string& text, const std::filesystem::path& file)
 {
     const std::string name = file.string();
-    toml::table root;
-    try {
-        root = toml::parse(text, std::string_view{name});
-    } catch (const toml::parse_error& e) {
-        std::ostringstream s;
-        s << name << ':' << e.source().begin.line << ':' << e.source().begin.column << ": " << e.description();
-        throw SceneError(s.str());
-    }
+    const toml::table root = parseToml(text, name);
     for (const auto& [k, v] : root) {
         const std::string key(k.str());
         if (key != "sweep" && key != "analyze" && key != "axis" && key != "derived" && key != "plot")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 
 namespace pellet {
@@ -120,6 +121,27 @@ ParamValue convert(const toml::node& n, const Where& w, const ParamSpec& p)
 }
 
 } // namespace
+
+std::string readTextFile(const std::filesystem::path& path, const std::string& what)
+{
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw SceneError(path.string() + ": cannot open the " + what + " file");
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+toml::table parseToml(const std::string& text, const std::string& file)
+{
+    try {
+        return toml::parse(text, std::string_view{file});
+    } catch (const toml::parse_error& e) {
+        std::ostringstream s;
+        s << file << ':' << e.source().begin.line << ':' << e.source().begin.column
+          << ": syntax error: " << e.description();
+        throw SceneError(s.str());
+    }
+}
 
 Params checkTable(const toml::table& t, const std::vector<ParamSpec>& specs, const Where& w,
                   const std::set<std::string>& alsoAllowed)

@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include <filesystem>
 #include <optional>
 #include <set>
 #include <string>
@@ -35,6 +36,12 @@ inline ParamSpec optionalParam(ParamSpec s)
 
 /// The shortest text that reads back as v (0.5000001 stays 0.5000001).
 std::string exactText(double v);
+
+/// The whole file as text; SceneError "PATH: cannot open the WHAT file" when it cannot be read.
+std::string readTextFile(const std::filesystem::path& path, const std::string& what);
+
+/// TOML text parsed; a syntax error is a SceneError "file:line:column: syntax error: ...".
+toml::table parseToml(const std::string& text, const std::string& file);
 
 /// Checks every key of t against specs; keys in `alsoAllowed` are handled by the caller.
 Params checkTable(const toml::table& t, const std::vector<ParamSpec>& specs, const Where& w,
