@@ -9,8 +9,7 @@ namespace pellet::fluid {
 void cfdemBigParticleCells(const Grid& g, const Vec3& x, double r, double porosity, std::vector<std::int32_t>& cells)
 {
     cells.clear();
-    const auto q = g.cellOf(x);
-    const std::int32_t centre = g.find(q[0], q[1], q[2]);
+    const std::int32_t centre = g.cellAt(x);
     if (centre < 0) return;
     const double reach = r * std::cbrt(porosity), reach2 = reach * reach;
     cells.push_back(centre);
@@ -50,14 +49,12 @@ const std::array<Vec3, 29>& cfdemDividedMarkers()
 void cfdemDividedCells(const Grid& g, const Vec3& x, double r, double porosity, std::vector<std::int32_t>& cells)
 {
     cells.clear();
-    const auto q = g.cellOf(x);
-    const std::int32_t centre = g.find(q[0], q[1], q[2]);
+    const std::int32_t centre = g.cellAt(x);
     if (centre < 0) return;
     const double R = r * std::cbrt(porosity);
     for (const Vec3& u : cfdemDividedMarkers()) {
         const Vec3 point = x + R * u;
-        const auto p = g.cellOf(point);
-        const std::int32_t c = g.region().contains(point) ? g.find(p[0], p[1], p[2]) : -1;
+        const std::int32_t c = g.region().contains(point) ? g.cellAt(point) : -1;
         cells.push_back(c >= 0 ? c : centre);
     }
 }

@@ -37,8 +37,7 @@ inline Stencil trilinear(const Grid& g, const Vec3& x)
         for (int k = 0; k < s.count; ++k) s.weight[std::size_t(k)] /= sum;
     else {
         // Every neighbour is outside (a point in a corner cell): take its own cell.
-        const auto own = g.cellOf(x);
-        const std::int32_t c = g.find(own[0], own[1], own[2]);
+        const std::int32_t c = g.cellAt(x);
         if (c >= 0) s = Stencil{{c}, {1.0}, 1};
     }
     return s;
@@ -48,8 +47,7 @@ inline Stencil trilinear(const Grid& g, const Vec3& x)
 /// switch; empty outside the fluid region.
 inline Stencil centreCell(const Grid& g, const Vec3& x)
 {
-    const auto q = g.cellOf(x);
-    const std::int32_t c = g.find(q[0], q[1], q[2]);
+    const std::int32_t c = g.cellAt(x);
     return c < 0 ? Stencil{} : Stencil{{c}, {1.0}, 1};
 }
 

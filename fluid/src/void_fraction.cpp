@@ -82,8 +82,7 @@ void VoidFraction::depositParticle(const Vec3& x, double r)
     if (scheme == VoidScheme::Diffusion && !mSettings.exactDeposit) scheme = VoidScheme::Divided;
     switch (scheme) {
     case VoidScheme::Centre: {
-        const auto q = g.cellOf(x);
-        add(g.find(q[0], q[1], q[2]), 1.0);
+        add(g.cellAt(x), 1.0);
         break;
     }
     case VoidScheme::Divided:
@@ -95,8 +94,7 @@ void VoidFraction::depositParticle(const Vec3& x, double r)
         for (const auto& u : mUnitPoints) {
             const Vec3 point = x + R * u;
             if (!g.region().contains(point)) continue;
-            const auto q = g.cellOf(point);
-            add(g.find(q[0], q[1], q[2]), 1.0);
+            add(g.cellAt(point), 1.0);
         }
         break;
     }

@@ -13,6 +13,7 @@ public:
     explicit Gravity(const Vec3& g) : mG(g) {}
     std::string_view name() const override { return "gravity"; }
     ForcePhase forcePhase() const override { return ForcePhase::Body; }
+    std::optional<Vec3> uniformAcceleration() const override { return mG; }
     void addForces(World& w) override
     {
         auto& P = w.particles;

@@ -374,8 +374,7 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     ctx.seed = seed; // the later plugins derive their streams from the scene's seed
     if (const toml::table* g = subTable(root, "gravity", file)) {
         addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
-        if (const auto* f = registry.plugins.at(PluginKind::BodyForce).find("gravity"); f && !g->contains("type"))
-            ctx.gravity = checkTable(*g, f->params, Where{file, "[gravity]", g->source()}).vector("acceleration");
+        ctx.gravity = world.plugins.back()->uniformAcceleration();
     }
     if (const toml::table* f = subTable(root, "fluid", file)) addPlugin(PluginKind::Fluid, *f, "[fluid]", "", "model");
     if (outTable) addPlugin(PluginKind::Output, *outTable, "[output]", "hdf5");

@@ -74,6 +74,9 @@ public:
     virtual void loadState(PluginState /*state*/) {}
     /// Point fields for the output's snapshots, if the plugin has any.
     virtual std::optional<PointFields> pointFields() const { return std::nullopt; }
+    /// The uniform acceleration the plugin gives every particle (gravity), if it does, so that
+    /// the scene can hand the same field to the plugins built after it (the fluid's).
+    virtual std::optional<Vec3> uniformAcceleration() const { return std::nullopt; }
 };
 
 } // namespace pellet

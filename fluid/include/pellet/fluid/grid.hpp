@@ -54,6 +54,12 @@ public:
     std::size_t cellsPerLayer() const { return std::size_t(mPerLayer); }
     /// Integer coordinates of the cell holding point p (it may be inactive).
     std::array<int, 3> cellOf(const Vec3& p) const;
+    /// The active cell holding point p, -1 if it is inactive or outside the grid.
+    std::int32_t cellAt(const Vec3& p) const
+    {
+        const auto q = cellOf(p);
+        return find(q[0], q[1], q[2]);
+    }
     Vec3 cellLow(const std::array<int, 3>& ijk) const;
     Vec3 center(std::size_t c) const;
 
