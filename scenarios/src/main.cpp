@@ -123,11 +123,12 @@ int check(const std::string& path, const Overrides& overrides)
 void printInfo(bool markdown, bool sweepKeys)
 {
     const Registry& r = builtinRegistry();
-    auto range = [](const ParamSpec& p) {
+    auto range = [&](const ParamSpec& p) {
+        const std::string quote = markdown ? "`" : "";
         std::ostringstream s;
         s << std::setprecision(6);
         if (!p.choices.empty()) {
-            for (std::size_t k = 0; k < p.choices.size(); ++k) s << (k ? ", " : "") << "`" << p.choices[k] << "`";
+            for (std::size_t k = 0; k < p.choices.size(); ++k) s << (k ? ", " : "") << quote << p.choices[k] << quote;
             return s.str();
         }
         return allowedRange(p);
@@ -172,7 +173,8 @@ void printInfo(bool markdown, bool sweepKeys)
             for (const auto& p : params)
                 std::cout << "      " << std::left << std::setw(28) << p.key << typeName(p.type)
                           << (p.unit.empty() || p.unit == "-" ? "" : " [" + p.unit + "]")
-                          << (p.fallback ? " = " + value(*p.fallback) : (p.optional ? "" : " (required)")) << "\n";
+                          << (p.fallback ? " = " + value(*p.fallback) : (p.optional ? "" : " (required)"))
+                          << (range(p).empty() ? "" : "; allowed: " + range(p)) << "\n";
         }
     };
     if (sweepKeys) {
