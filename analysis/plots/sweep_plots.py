@@ -74,7 +74,8 @@ def regime_plot(rows, x, y, ax, failed=()):
         shown.add(regime)
     ax.set_xlabel(x)
     ax.set_ylabel(y)
-    ax.legend(fontsize=7)
+    # Beside the axes: inside, the legend would hide the points of a corner.
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
 def main():
@@ -88,7 +89,7 @@ def main():
     done = [r for r in rows if r["status"] == "done"]
     for spec in sys.argv[2:]:
         kind, x, y = spec.split(":")
-        fig, ax = plt.subplots(figsize=(5.5, 4))
+        fig, ax = plt.subplots(figsize=(7.0 if kind == "regime" else 5.5, 4))
         if kind == "regime":
             regime_plot(done, x, y, ax, [r for r in rows if r["status"] not in ("done", "not_run")])
         else:
