@@ -541,7 +541,7 @@ TEST(FluidCoupling, AShortenedValidationStaysWithinFivePercentOfItsOwnSixtySecon
 {
     // scenarios/study/validation.toml with a 12 s hold instead of 60 s: the mean of max(z + r)
     // from the end of the ramp plus 2 s. Its full run (the main job, docs/study.md) holds
-    // 4.86 cm over the 60 s hold; four insertion seeds give 4.83-4.86 cm, H(t) fluctuates by 0.08 cm.
+    // 4.84 cm over the 60 s hold; four insertion seeds give 4.83-4.86 cm, H(t) fluctuates by 0.07 cm.
     test::TempDir dir("validation");
     std::ifstream in(test::sourceDir() / "scenarios/study/validation.toml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
@@ -562,8 +562,70 @@ TEST(FluidCoupling, AShortenedValidationStaysWithinFivePercentOfItsOwnSixtySecon
     for (std::size_t k = 0; k < t.size(); ++k)
         if (t[k] >= 3.8) sum += top[k], ++n;
     ASSERT_GT(n, 500u);
-    EXPECT_NEAR(sum / double(n), 0.0486, 0.05 * 0.0486);
+    EXPECT_NEAR(sum / double(n), 0.0484, 0.05 * 0.0484);
     std::cout << "mean H over the shortened hold: " << 100 * sum / double(n) << " cm\n";
+}
+
+namespace {
+
+/// scenarios/study/shell_prepared.toml with the particle file of N spheres, inlet velocity U and
+/// a hold of `hold` seconds, run in dir; the session at its end.
+Session runPreparedShell(const test::TempDir& dir, int n, double u, double hold)
+{
+    std::ifstream in(test::sourceDir() / "scenarios/study/shell_prepared.toml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const auto replace = [&](const std::string& from, const std::string& to) {
+        const auto at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        if (at != std::string::npos) text.replace(at, from.size(), to);
+    };
+    const auto csv = test::sourceDir() / ("scenarios/study/prepared/shell_N" + std::to_string(n) + ".csv");
+    replace("\"prepared/shell_N300.csv\"", "\"" + csv.string() + "\"");
+    replace("inlet_velocity = 0.132", "inlet_velocity = " + std::to_string(u));
+    replace("duration = 60.0", "duration = " + std::to_string(hold));
+    const auto scene = dir.path / "shell.toml";
+    std::ofstream(scene) << text;
+    RunOptions opt;
+    opt.outputPath = dir.path / "shell.h5";
+    return runScene(scene, opt);
+}
+
+double highestTop(const World& w)
+{
+    double top = 0.0;
+    for (std::size_t i = 0; i < w.particles.size(); ++i)
+        top = std::max(top, w.particles.position[i].z + w.particles.radius[i]);
+    return top;
+}
+
+} // namespace
+
+TEST(FluidCoupling, APreparedShellHoldsAtTheStudysVelocityAndAShortOneIsLiftedFaster)
+{
+    // docs/study.md, "Prepared shells": a hexagonal wall lattice of 300 spheres (30 rings, top at
+    // 15.11 cm) stays at rest at U = 0.132 m/s, the fluid taking the open core and carrying only
+    // part of the buoyant weight (0.35 W' over the 60-s hold); 100 spheres (10 rings, 5.11 cm)
+    // are lifted and fluidized at 0.2 m/s (7.8 cm over the hold). 8 s holds.
+    test::TempDir dir("shell");
+    {
+        const Session tall = runPreparedShell(dir, 300, 0.132, 8.0);
+        ASSERT_EQ(tall.outcome.status, RunStatus::Completed) << tall.outcome.message;
+        const World& w = *tall.scene.world;
+        EXPECT_NEAR(highestTop(w), 0.1511, 0.001) << "the lattice moved";
+        double fastest = 0.0, weight = 0.0;
+        for (std::size_t i = 0; i < w.particles.size(); ++i) {
+            fastest = std::max(fastest, norm(w.particles.velocity[i]));
+            weight += w.particles.mass[i] * 9.81 * (1.0 - 1000.0 / 2330.0);
+        }
+        EXPECT_LT(fastest, 1e-3) << "a shell at rest";
+        const double carried = w.probes.at("fluid/pressure_drop") * pi * 0.0127 * 0.0127 / weight;
+        EXPECT_GT(carried, 0.1);
+        EXPECT_LT(carried, 0.7) << "the fluid does not carry the shell";
+        std::cout << "the fluid carries " << carried << " of the prepared shell's buoyant weight\n";
+    }
+    const Session shortShell = runPreparedShell(dir, 100, 0.2, 8.0);
+    ASSERT_EQ(shortShell.outcome.status, RunStatus::Completed) << shortShell.outcome.message;
+    EXPECT_GT(highestTop(*shortShell.scene.world), 0.0611) << "not lifted 1 cm above its 5.11 cm";
 }
 
 TEST(FluidCoupling, TheCfdemModeSettlesWithoutTheFluidRunningAway)
