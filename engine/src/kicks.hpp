@@ -155,11 +155,13 @@ template <bool Implicit> struct Columns {
     Vec3* __restrict impulse;
 
     explicit Columns(ParticleStore& P)
+        : Columns(P, Implicit ? P.implicitForce.kickColumns() : ImplicitForce::KickColumns{})
+    {
+    }
+    Columns(ParticleStore& P, const ImplicitForce::KickColumns& k)
         : velocity(P.velocity.data()), omega(P.omega.data()), force(P.force.data()), torque(P.torque.data()),
           position(P.position.data()), invMass(P.invMass.data()), invInertia(P.invInertia.data()),
-          flags(P.flags.data()), coefficient(Implicit ? P.implicitForce.coefficient.data() : nullptr),
-          target(Implicit ? P.implicitForce.target.data() : nullptr),
-          impulse(Implicit ? P.implicitForce.impulse.data() : nullptr)
+          flags(P.flags.data()), coefficient(k.coefficient), target(k.target), impulse(k.impulse)
     {
     }
 };

@@ -22,9 +22,9 @@ ParticleId ParticleStore::add(const ParticleInit& p)
     material.push_back(p.material);
     flags.push_back(p.flags);
     if (mImplicitForceEnabled) {
-        implicitForce.coefficient.push_back(0.0);
-        implicitForce.target.push_back({});
-        implicitForce.impulse.push_back({});
+        implicitForce.mCoefficient.push_back(0.0);
+        implicitForce.mTarget.push_back({});
+        implicitForce.mImpulse.push_back({});
     }
     return nextId++;
 }
@@ -37,9 +37,9 @@ void ParticleStore::permute(std::span<const std::uint32_t> newToOld)
 void ParticleStore::enableImplicitForce()
 {
     mImplicitForceEnabled = true;
-    implicitForce.coefficient.resize(size(), 0.0);
-    implicitForce.target.resize(size());
-    implicitForce.impulse.resize(size());
+    implicitForce.mCoefficient.resize(size(), 0.0);
+    implicitForce.mTarget.resize(size());
+    implicitForce.mImpulse.resize(size());
 }
 
 std::vector<std::uint32_t> ParticleStore::indexById() const

@@ -152,10 +152,10 @@ void FluidCoupling::addFluidForces(World& w)
             throw StepFailure("drag law '" + mLaw.name + "' returned " + std::to_string(mFhat[i]) +
                               " at eps = " + std::to_string(mEpsP[i]) + ", Re = " + std::to_string(mRe[i]));
         // F_d = 3 pi mu d eps Fhat (u - v) in model A, divided by eps in model B.
-        F.coefficient[i] = 3.0 * std::numbers::pi * mFluid.viscosity * mD[i] * (modelB ? 1.0 : mEpsP[i]) * mFhat[i];
-        F.target[i] = mFluctuation
-                          ? mFluctuation->target(P.id[i], w.step, w.settings.dt, mD[i], mSlipTarget[i], P.velocity[i])
-                          : mSlipTarget[i];
+        const double K = 3.0 * std::numbers::pi * mFluid.viscosity * mD[i] * (modelB ? 1.0 : mEpsP[i]) * mFhat[i];
+        F.set(i, K,
+              mFluctuation ? mFluctuation->target(P.id[i], w.step, w.settings.dt, mD[i], mSlipTarget[i], P.velocity[i])
+                           : mSlipTarget[i]);
     }
 }
 

@@ -16,18 +16,17 @@ void FluidCoupling::captureFluidStep(World& w, double interval)
     mMeanDrag.assign(P.size(), Vec3{});
     if (P.hasImplicitForce())
         for (std::size_t i = 0; i < P.size(); ++i) {
-            mMeanDrag[i] = (1.0 / interval) * P.implicitForce.impulse[i];
-            P.implicitForce.impulse[i] = {};
+            mMeanDrag[i] = (1.0 / interval) * P.implicitForce.takeImpulse(i);
         }
     const bool spreadK = P.hasImplicitForce() && !mModel->layered() && mModel->usesDragCoefficient();
     if (spreadK)
-        mStepDragCoefficient = P.implicitForce.coefficient;
+        mStepDragCoefficient = P.implicitForce.coefficients();
     else
         mStepDragCoefficient.clear();
     mStepSlipMomentum.clear();
     if (spreadK && mSettings.implicitSlipExchange)
         for (std::size_t i = 0; i < P.size(); ++i)
-            mStepSlipMomentum.push_back(P.implicitForce.coefficient[i] * P.velocity[i]);
+            mStepSlipMomentum.push_back(P.implicitForce.coefficient(i) * P.velocity[i]);
     mStepPositions = P.position;
     mStepRadii = P.radius;
 }

@@ -140,9 +140,10 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
         throw std::runtime_error(path.string() + " was written by a scene with other materials or walls");
     ParticleStore& P = w.particles;
     P = ParticleStore{};
+    if (h5::exists(s, "implicit_coefficient")) P.enableImplicitForce(); // its columns, read with the others
     std::size_t n = 0;
     bool first = true;
-    P.forEachColumn([&](const char* name, auto& column) { // the implicit force's: below, if saved
+    P.forEachColumn([&](const char* name, auto& column) {
         using T = typename std::decay_t<decltype(column)>::value_type;
         if constexpr (std::is_same_v<T, Vec3>)
             column = h5::readVec3(s, name);
@@ -158,14 +159,6 @@ RestoredState readCheckpoint(World& w, const std::filesystem::path& path)
     for (auto m : P.material)
         if (m >= w.materials.size()) throw std::runtime_error(path.string() + ": material index out of range");
 
-    if (h5::exists(s, "implicit_coefficient")) {
-        P.implicitForce.coefficient = h5::read<double>(s, "implicit_coefficient");
-        P.implicitForce.target = h5::readVec3(s, "implicit_target");
-        P.implicitForce.impulse = h5::readVec3(s, "implicit_impulse");
-        if (P.implicitForce.coefficient.size() != n || P.implicitForce.target.size() != n ||
-            P.implicitForce.impulse.size() != n)
-            throw std::runtime_error(path.string() + ": implicit-force columns of another length than the particles");
-    }
     w.time = h5::readAttribute<double>(s, "time");
     w.step = h5::readAttribute<std::uint64_t>(s, "step");
     w.run.stage = h5::readAttribute<std::uint64_t>(s, "stage");

@@ -34,9 +34,9 @@ ParticleStore randomStore(std::size_t n, bool implicit, std::uint64_t seed)
     if (implicit) {
         P.enableImplicitForce();
         for (std::size_t i = 0; i < n; ++i) {
-            P.implicitForce.coefficient[i] = 1e-3 * (1.0 + u(rng));
-            P.implicitForce.target[i] = vec();
-            P.implicitForce.impulse[i] = 1e-6 * vec();
+            const double K = 1e-3 * (1.0 + u(rng));
+            P.implicitForce.set(i, K, vec());
+            P.implicitForce.kickColumns().impulse[i] = 1e-6 * vec(); // an impulse already accumulated
         }
     }
     return P;
@@ -85,7 +85,7 @@ TEST(Kicks, FourLanesGiveTheBitsOfOneAtATime)
             EXPECT_TRUE(sameBits(a.force, b.force)) << label;
             EXPECT_TRUE(sameBits(a.torque, b.torque)) << label;
             if (implicit) {
-                EXPECT_TRUE(sameBits(a.implicitForce.impulse, b.implicitForce.impulse)) << label;
+                EXPECT_TRUE(sameBits(a.implicitForce.impulses(), b.implicitForce.impulses())) << label;
             }
             EXPECT_EQ(ma[0], mb[0]) << label << ": the largest displacement";
             EXPECT_EQ(ma[1], 0.0) << label; // finite: the probes' sums are zero

@@ -515,7 +515,7 @@ duration = 0.05
             ASSERT_NE(fluid, nullptr) << name;
             EXPECT_EQ(fluid->grid().cellsPerLayer() > 256, cell == "1.3e-3") << name;
             EXPECT_EQ(b.step, a.step) << name;
-            EXPECT_GT(a.particles.implicitForce.coefficient[0], 0.0) << name; // the fluid did act
+            EXPECT_GT(a.particles.implicitForce.coefficient(0), 0.0) << name; // the fluid did act
             EXPECT_EQ(b.stateHash(), a.stateHash()) << name;
         }
 }

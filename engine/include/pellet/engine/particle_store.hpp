@@ -21,6 +21,49 @@ enum ParticleFlags : std::uint8_t {
     kFlagFixed = 1, ///< not moved by the integrator (velocity and spin stay as set)
 };
 
+/// An optional linear force F = K (target - v) on each particle, integrated implicitly in both
+/// half kicks so that it stays stable when the response time m/K is shorter than dt (a fluid's
+/// drag). Its protocol, one writer per part:
+/// - the plugin that owns it (the fluid coupling) sets K and the target in its force phase, set();
+/// - the integrator applies it in every kick at the new velocity and adds the momentum it gave
+///   to the particle's impulse (through kickColumns(), for the kicks alone);
+/// - the plugin takes the accumulated impulse at its own cadence with takeImpulse(), which
+///   clears it, and hands it back to its field (the fluid's momentum exchange).
+/// The columns are empty, and the kicks unchanged, until ParticleStore::enableImplicitForce().
+class ImplicitForce {
+public:
+    void set(std::size_t i, double coefficient, const Vec3& target)
+    {
+        mCoefficient[i] = coefficient;
+        mTarget[i] = target;
+    }
+    double coefficient(std::size_t i) const { return mCoefficient[i]; }
+    const std::vector<double>& coefficients() const { return mCoefficient; }
+    const Vec3& target(std::size_t i) const { return mTarget[i]; }
+    const std::vector<Vec3>& impulses() const { return mImpulse; }
+    /// The momentum the force gave particle i since the last take [N s]; zero from now on.
+    Vec3 takeImpulse(std::size_t i)
+    {
+        const Vec3 j = mImpulse[i];
+        mImpulse[i] = {};
+        return j;
+    }
+
+    /// The integrator's access: K and the target to read, the impulse to add to.
+    struct KickColumns {
+        const double* coefficient;
+        const Vec3* target;
+        Vec3* impulse;
+    };
+    KickColumns kickColumns() { return {mCoefficient.data(), mTarget.data(), mImpulse.data()}; }
+
+private:
+    friend class ParticleStore;       // its columns: resized, reordered and saved with the others
+    std::vector<double> mCoefficient; ///< K [kg/s]
+    std::vector<Vec3> mTarget;        ///< [m/s]
+    std::vector<Vec3> mImpulse;       ///< [N s]
+};
+
 /// Granular temperature of a set of velocities: (1/3) <|v - <v>|^2> [m^2/s^2], the
 /// translational fluctuations with the mean motion removed (0 for none).
 inline double granularTemperature(std::span<const Vec3> velocity)
@@ -63,15 +106,7 @@ struct ParticleStore {
     std::vector<std::uint16_t> material; ///< index into the material table
     std::vector<std::uint8_t> flags;
 
-    /// An optional linear force F = K (target - v), integrated implicitly in both half kicks so
-    /// that it stays stable when the response time m/K is shorter than dt (a fluid's drag).
-    /// Its columns are empty, and the kicks unchanged, until a plugin enables it; `impulse`
-    /// accumulates the momentum it gave each particle, for the plugin to hand back to its field.
-    struct ImplicitForce {
-        std::vector<double> coefficient; ///< K [kg/s]
-        std::vector<Vec3> target;        ///< [m/s]
-        std::vector<Vec3> impulse;       ///< [N s], accumulated by the integrator
-    } implicitForce;
+    ImplicitForce implicitForce;
     bool hasImplicitForce() const { return mImplicitForceEnabled; }
     void enableImplicitForce();
 
@@ -98,9 +133,9 @@ struct ParticleStore {
         f("inv_mass", self.invMass), f("inv_inertia", self.invInertia), f("id", self.id);
         f("material", self.material), f("flags", self.flags);
         if (self.mImplicitForceEnabled) {
-            f("implicit_coefficient", self.implicitForce.coefficient);
-            f("implicit_target", self.implicitForce.target);
-            f("implicit_impulse", self.implicitForce.impulse);
+            f("implicit_coefficient", self.implicitForce.mCoefficient);
+            f("implicit_target", self.implicitForce.mTarget);
+            f("implicit_impulse", self.implicitForce.mImpulse);
         }
     }
     template <class F> void forEachColumn(F&& f) { forEachColumn(*this, f); }
