@@ -109,6 +109,13 @@ int check(const std::string& path, const Overrides& overrides)
     RunOptions opt;
     opt.overrides = overrides;
     Scene sc = loadPrepared(path, opt, false);
+    // The plugins that write no files are set up as a run would set them up (the fluid checks its
+    // grid and settings against the particles there); outputs and checkpoints are not, so that
+    // check writes nothing.
+    World& w = *sc.world;
+    for (std::size_t k = 0; k < w.plugins.size(); ++k)
+        if (sc.pluginKinds[k] == PluginKind::BodyForce || sc.pluginKinds[k] == PluginKind::Fluid)
+            w.plugins[k]->setup(w, false);
     std::cout << path << ": valid\n";
     printScales(std::cout, sc);
     double total = 0.0;

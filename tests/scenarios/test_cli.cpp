@@ -83,6 +83,17 @@ TEST(Cli, BadScenesExitWithCodeTwo)
     EXPECT_EQ(shell("frobnicate").code, 2);
 }
 
+TEST(Cli, CheckRefusesWhatTheFluidsSetUpWouldRefuse)
+{
+    // `pellet check` sets up the plugins that write no files: CFDEM's big particle on cells
+    // larger than d/2 is refused there, naming the key, as `pellet run` refuses it.
+    const auto scene = pellet::test::sourceDir() / "scenarios/study/validation_cfdem.toml";
+    const Result r = shell("check " + scene.string() + " --set fluid.cell_size=0.004");
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("[fluid] cell_size"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("at most d/2"), std::string::npos) << r.out;
+}
+
 TEST(Cli, TomlReferenceIsCurrent)
 {
     const Result r = shell("info --markdown");
