@@ -76,6 +76,7 @@ void FluidCoupling::setup(World& w, bool restarting)
     // On one core the overlapped step runs in turn: the same results, no thread.
     if (mSettings.overlap && tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1)
         mWorker.emplace();
+    declareProbes(w.probes);
     publish(w, report);
 }
 

@@ -124,14 +124,48 @@ std::optional<PointFields> FluidCoupling::pointFields() const
     return f;
 }
 
+namespace {
+
+constexpr const char* kPhases[] = {"deposit", "filter", "exchange", "model", "predictor", "pressure", "interpolation"};
+
+} // namespace
+
+void FluidCoupling::declareProbes(Probes& p)
+{
+    auto probe = [&](const char* name, const char* unit, const char* doc) {
+        return p.declare({std::string("fluid/") + name, unit, doc});
+    };
+    ProbeHandles& h = mProbes;
+    h.pressureDrop = probe("pressure_drop", "Pa", "inlet to outlet, without the hydrostatic part");
+    h.superficialVelocity = probe("superficial_velocity", "m/s", "the inlet's, with its ramp");
+    h.minVoidFraction =
+        probe("min_void_fraction", "-", "the smallest cell void fraction of the last map, before clipping");
+    h.clippedCells = probe("clipped_cells", "-", "cells clipped at min_void_fraction at the last fluid step");
+    h.droppedVolume = probe("dropped_volume", "m^3", "particle volume the clipping took out at the last map");
+    h.dragOnParticlesZ = probe("drag_on_particles_z", "N", "the particles' mean drag over the interval, summed, z");
+    h.dragFromCellsZ =
+        probe("drag_from_cells_z", "N", "the drag the cells took, summed, z (equal to drag_on_particles_z)");
+    h.cells = probe("cells", "-", "active fluid cells");
+    h.continuityResidual =
+        probe("continuity_residual", "-", "the largest cell's net outflow after projection, over the inflow");
+    h.pressureIterations = probe("pressure_iterations", "-", "the last pressure solve's iterations");
+    h.predictorSteps = probe("predictor_steps", "-", "the momentum predictor's sub-steps in the last fluid step");
+    h.predictorEvaluations = probe("predictor_evaluations", "-", "its right-hand-side evaluations");
+    h.predictorLinearIterations = probe("predictor_linear_iterations", "-", "its implicit solves' iterations");
+    h.predictorStepSeconds = probe("seconds_predictor_step", "s", "wall time of the last predictor");
+    h.pressureStepSeconds = probe("seconds_pressure_step", "s", "wall time of the last pressure solve");
+    for (std::size_t k = 0; k < h.phaseSeconds.size(); ++k)
+        h.phaseSeconds[k] = p.declare({std::string("fluid/seconds_") + kPhases[k], "s",
+                                       std::string("wall time of the phase ") + kPhases[k] + " since the start"});
+}
+
 void FluidCoupling::reportTimings(World& w) const
 {
     if (mFluidSteps == 0) return;
     const FluidTimings t = timings();
-    const std::pair<const char*, double> phases[] = {
-        {"deposit", t.deposit},     {"filter", t.filter},     {"exchange", t.exchange},          {"model", t.model},
-        {"predictor", t.predictor}, {"pressure", t.pressure}, {"interpolation", t.interpolation}};
-    for (const auto& [name, seconds] : phases) w.probes[std::string("fluid/seconds_") + name] = seconds;
+    const double seconds[] = {t.deposit, t.filter, t.exchange, t.model, t.predictor, t.pressure, t.interpolation};
+    static_assert(std::size(seconds) == std::size(kPhases));
+    for (std::size_t k = 0; k < std::size(seconds); ++k) w.probes.set(mProbes.phaseSeconds[k], seconds[k]);
 }
 
 void FluidCoupling::publish(World& w, const ModelReport& r) const
@@ -139,21 +173,23 @@ void FluidCoupling::publish(World& w, const ModelReport& r) const
     double dragParticles = 0.0, dragCells = 0.0;
     for (const auto& f : mMeanDrag) dragParticles += f.z;
     for (const auto& f : mExchangedDrag) dragCells += f.z;
-    w.probes["fluid/pressure_drop"] = r.pressureDrop;
-    w.probes["fluid/superficial_velocity"] = r.superficialVelocity;
-    w.probes["fluid/min_void_fraction"] = mVoids->minimum();
-    w.probes["fluid/clipped_cells"] = double(mVoids->clippedCells());
-    w.probes["fluid/dropped_volume"] = mVoids->droppedVolume();
-    w.probes["fluid/drag_on_particles_z"] = dragParticles;
-    w.probes["fluid/drag_from_cells_z"] = dragCells;
-    w.probes["fluid/cells"] = double(mGrid->size());
-    w.probes["fluid/continuity_residual"] = r.continuityResidual;
-    w.probes["fluid/pressure_iterations"] = double(r.iterations);
-    w.probes["fluid/predictor_steps"] = double(r.predictorSteps);
-    w.probes["fluid/predictor_evaluations"] = double(r.predictorEvaluations);
-    w.probes["fluid/predictor_linear_iterations"] = double(r.predictorLinearIterations);
-    w.probes["fluid/seconds_predictor_step"] = r.predictorSeconds;
-    w.probes["fluid/seconds_pressure_step"] = r.pressureSeconds;
+    const ProbeHandles& h = mProbes;
+    Probes& p = w.probes;
+    p.set(h.pressureDrop, r.pressureDrop);
+    p.set(h.superficialVelocity, r.superficialVelocity);
+    p.set(h.minVoidFraction, mVoids->minimum());
+    p.set(h.clippedCells, double(mVoids->clippedCells()));
+    p.set(h.droppedVolume, mVoids->droppedVolume());
+    p.set(h.dragOnParticlesZ, dragParticles);
+    p.set(h.dragFromCellsZ, dragCells);
+    p.set(h.cells, double(mGrid->size()));
+    p.set(h.continuityResidual, r.continuityResidual);
+    p.set(h.pressureIterations, double(r.iterations));
+    p.set(h.predictorSteps, double(r.predictorSteps));
+    p.set(h.predictorEvaluations, double(r.predictorEvaluations));
+    p.set(h.predictorLinearIterations, double(r.predictorLinearIterations));
+    p.set(h.predictorStepSeconds, r.predictorSeconds);
+    p.set(h.pressureStepSeconds, r.pressureSeconds);
 }
 
 void FluidCoupling::usePeriodicBox(const Periodic& periodic)

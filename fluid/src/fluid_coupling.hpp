@@ -12,6 +12,7 @@
 #include "worker.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 #include <numbers>
@@ -166,7 +167,17 @@ private:
         return std::any_of(f.begin(), f.end(), [](const Vec3& v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0; });
     }
 
+    /// The probes the coupling publishes, declared once at set-up (coupling_state.cpp).
+    struct ProbeHandles {
+        Probes::Handle pressureDrop, superficialVelocity, minVoidFraction, clippedCells, droppedVolume;
+        Probes::Handle dragOnParticlesZ, dragFromCellsZ, cells, continuityResidual, pressureIterations;
+        Probes::Handle predictorSteps, predictorEvaluations, predictorLinearIterations, predictorStepSeconds,
+            pressureStepSeconds;
+        std::array<Probes::Handle, 7> phaseSeconds; ///< in the order of FluidTimings' phases
+    };
+    void declareProbes(Probes& probes);
     void publish(World& w, const ModelReport& r) const;
+    ProbeHandles mProbes;
 
     CouplingSettings mSettings;
     FluidProperties mFluid;

@@ -29,7 +29,7 @@ struct Sample {
     double time, kineticEnergy, maxOverlapRatio, top, granularTemperature;
     std::uint64_t step, contacts, wallContacts;
     std::vector<WallLoad> loads;
-    std::map<std::string, double> probes;
+    std::vector<double> probes; ///< the world's probe values, index by index of their declarations
 };
 
 /// Point fields written with a snapshot (for the XDMF sidecar).
@@ -156,7 +156,8 @@ private:
                  w.touchingPairs(),
                  0,
                  w.wallLoads(),
-                 w.probes};
+                 w.probes.values()};
+        if (w.probes.specs().size() != mProbeSpecs.size()) mProbeSpecs = w.probes.specs(); // declarations only grow
         for (const auto& l : s.loads) s.wallContacts += l.contacts;
         mSeries.push_back(std::move(s));
     }
@@ -301,24 +302,27 @@ private:
         writeProbes(g);
     }
 
-    /// Each probe "plugin/quantity" as timeseries/probes/plugin/quantity, NaN before it existed.
+    /// Each probe "plugin/quantity" as timeseries/probes/plugin/quantity with its `unit` and
+    /// `doc` attributes, NaN before it was declared or first set.
     void writeProbes(hid_t series) const
     {
-        std::set<std::string> names;
-        for (const auto& s : mSeries)
-            for (const auto& [k, v] : s.probes) names.insert(k);
-        if (names.empty()) return;
+        if (mProbeSpecs.empty()) return;
         auto root = h5::createGroup(series, "probes");
         std::map<std::string, h5::Handle> groups;
-        for (const auto& name : names) {
+        for (std::size_t p = 0; p < mProbeSpecs.size(); ++p) {
+            const std::string& name = mProbeSpecs[p].name;
             const auto slash = name.find('/');
             const std::string group = slash == std::string::npos ? "" : name.substr(0, slash);
             const std::string leaf = slash == std::string::npos ? name : name.substr(slash + 1);
             if (!group.empty() && !groups.count(group)) groups.emplace(group, h5::createGroup(root, group));
             std::vector<double> v(mSeries.size(), std::numeric_limits<double>::quiet_NaN());
             for (std::size_t k = 0; k < mSeries.size(); ++k)
-                if (auto it = mSeries[k].probes.find(name); it != mSeries[k].probes.end()) v[k] = it->second;
-            h5::write(group.empty() ? hid_t(root) : hid_t(groups.at(group)), leaf, v);
+                if (p < mSeries[k].probes.size()) v[k] = mSeries[k].probes[p];
+            const hid_t parent = group.empty() ? hid_t(root) : hid_t(groups.at(group));
+            h5::write(parent, leaf, v);
+            h5::Handle set(h5::check(H5Dopen2(parent, leaf.c_str(), H5P_DEFAULT), "open dataset " + leaf), H5Dclose);
+            h5::attribute(set, "unit", mProbeSpecs[p].unit);
+            h5::attribute(set, "doc", mProbeSpecs[p].doc);
         }
     }
 
@@ -409,6 +413,7 @@ private:
     std::uint64_t mSnapshotEvery = 1, mSeriesEvery = 1, mLastSnapshotStep = 0, mNextSnapshot = 0, mNextSeries = 0;
     h5::Handle mFile;
     std::vector<Sample> mSeries;
+    std::vector<ProbeSpec> mProbeSpecs; ///< the world's declarations at the last sample
     std::vector<SnapshotInfo> mSnapshots;
 };
 

@@ -96,7 +96,8 @@ duration = 0.9
     ASSERT_EQ(runStages(w, s.stages, false, {}).status, RunStatus::Completed);
     const double v = -w.particles.velocity[0].z;
     EXPECT_NEAR(v, 0.4822, 0.02 * 0.4822) << "settling speed " << v << " m/s";
-    std::cout << "settling speed " << v << " m/s, eps at the sphere ~ " << w.probes["fluid/min_void_fraction"] << "\n";
+    std::cout << "settling speed " << v << " m/s, eps at the sphere ~ " << w.probes.at("fluid/min_void_fraction")
+              << "\n";
 }
 
 TEST(FluidCoupling, FluidizedBedPressureDropCarriesTheBuoyantWeight)

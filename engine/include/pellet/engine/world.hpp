@@ -9,6 +9,7 @@
 #include "pellet/engine/particle_store.hpp"
 #include "pellet/engine/periodic.hpp"
 #include "pellet/engine/plugin.hpp"
+#include "pellet/engine/probes.hpp"
 #include "pellet/engine/walls.hpp"
 
 #include <array>
@@ -77,9 +78,9 @@ public:
     std::uint64_t step = 0;
     RunState run;
     Profile profile;
-    /// Named scalars that plugins publish (a fluid's pressure drop, say) and outputs record in
-    /// their time series. Names are "plugin/quantity"; SI units.
-    std::map<std::string, double> probes;
+    /// Scalars that plugins publish (a fluid's pressure drop, say) and outputs record in their
+    /// time series, each declared with its unit.
+    Probes probes;
 
     /// Prepares the contact tables, builds the neighbour list and computes the forces of the
     /// current state, so that the first step can start. Call after particles are in place.
