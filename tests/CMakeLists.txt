@@ -16,6 +16,7 @@ pellet_test(test_engine
   engine/test_determinism.cpp
   engine/test_contact_batch.cpp
   engine/test_integrator.cpp
+  engine/test_probes.cpp
   engine/test_kicks.cpp
   engine/test_timescales.cpp)
 target_include_directories(test_engine PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
