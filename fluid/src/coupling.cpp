@@ -62,10 +62,10 @@ void FluidCoupling::setup(World& w, bool restarting)
         P.addTranslationalInertia(
             [&](double r) { return mSettings.addedMassCoefficient * mFluid.density * volume(r); });
     mVoids->map(P.position, P.radius);
-    mEpsPrevious = mEpsCurrent = mVoids->voidFraction();
+    mEpsPrevious = mSampled.voidFraction = mVoids->voidFraction();
     mModel->initialize(*mGrid, mFluid, w.time, mFields);
-    prepareSampling(mSampledPressureGradient, mSampledViscousStress);
-    if (mSettings.overlap) mFluidVelocity = mFields.velocity;
+    prepareSampling(mSampled);
+    if (mSettings.overlap) mSampled.velocity = mFields.velocity;
     mLastFluidStep = w.step;
     ModelReport report{0.0, mFluid.superficialVelocity(w.time), 0};
     if (restarting && mRestored) {
@@ -94,7 +94,7 @@ void FluidCoupling::addFluidForces(World& w)
     }
     mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
     mSlipTarget.resize(n);
-    const std::vector<Vec3>& fluidVelocity = mSettings.overlap ? mFluidVelocity : mFields.velocity;
+    const std::vector<Vec3>& fluidVelocity = mSettings.overlap ? mSampled.velocity : mFields.velocity;
     const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
     const bool archimedes = modelB && !mSettings.bfull; // else the sampled pressure gradient carries buoyancy
     const bool layered = mModel->layered();
@@ -112,7 +112,7 @@ void FluidCoupling::addFluidForces(World& w)
         const Stencil& s = mStencils[i];
         for (int k = 0; k < s.count; ++k) {
             const auto c = std::size_t(s.cell[std::size_t(k)]);
-            __builtin_prefetch(&mEpsCurrent[c]);
+            __builtin_prefetch(&mSampled.voidFraction[c]);
             __builtin_prefetch(&fluidVelocity[c]);
         }
     }
@@ -125,7 +125,7 @@ void FluidCoupling::addFluidForces(World& w)
         }
         // Each field sampled is a cache miss per corner here (the fluid's thread wrote it):
         // only what is not known to be zero or weighted out is read.
-        const double epsNow = sample(s, mEpsCurrent);
+        const double epsNow = sample(s, mSampled.voidFraction);
         const double eps = alpha == 1.0 ? epsNow : (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * epsNow;
         const Vec3 u = sample(s, fluidVelocity);
         mEpsP[i] = eps;
@@ -136,9 +136,9 @@ void FluidCoupling::addFluidForces(World& w)
         if (archimedes) {
             if (mSettings.forces.pressureGradient) f -= v * mFluid.density * mFluid.gravity; // Archimedes
         } else {
-            if (mSettings.forces.pressureGradient) f -= v * sampleSampled(s, mSampledPressureGradient);
-            if (mSettings.forces.viscousStress && mViscousStressSampled)
-                f += v * sampleSampled(s, mSampledViscousStress);
+            if (mSettings.forces.pressureGradient) f -= v * sampleSampled(s, mSampled.pressureGradient);
+            if (mSettings.forces.viscousStress && mSampled.viscousStressSampled)
+                f += v * sampleSampled(s, mSampled.viscousStress);
         }
         P.force[i] += f;
         if (mSettings.holdBetweenFluidSteps) mHeldForce[P.id[i]] = f;

@@ -10,8 +10,9 @@ PluginState FluidCoupling::saveState() const
     settle();
     PluginState s;
     for (const auto& [name, value] : scalarState()) s[name] = {value};
-    s["eps_previous"] = mEpsPrevious, s["eps_current"] = mEpsCurrent, s["step_eps_current"] = mStepEpsCurrent;
-    s["step_radii"] = mStepRadii;
+    s["eps_previous"] = mEpsPrevious, s["eps_current"] = mSampled.voidFraction;
+    s["step_eps_current"] = mSolved.voidFraction;
+    s["step_radii"] = mCaptured.radii;
     s["turbulent_kinetic_energy"] = mFields.turbulentKineticEnergy;
     s["dissipation_rate"] = mFields.dissipationRate;
     for (const auto& [name, v] : vectorState(*this)) s[name] = flatten(*v);
@@ -30,15 +31,15 @@ std::vector<std::pair<std::string, double>> FluidCoupling::scalarState() const
             {"particles", double(mParticles)},
             {"resample", double(mResample)},
             {"step_pending", double(mStepPending)},
-            {"step_clipped", double(mStepClipped)},
-            {"viscous_stress_sampled", double(mViscousStressSampled)},
-            {"step_viscous_stress_sampled", double(mStepViscousStressSampled)},
-            {"step_interval", mStepInterval},
-            {"step_time", mStepTime},
-            {"step_report.pressure_drop", mStepReport.pressureDrop},
-            {"step_report.superficial_velocity", mStepReport.superficialVelocity},
-            {"step_report.iterations", double(mStepReport.iterations)},
-            {"step_report.continuity_residual", mStepReport.continuityResidual}};
+            {"step_clipped", double(newestSolved().clipped)},
+            {"viscous_stress_sampled", double(mSampled.viscousStressSampled)},
+            {"step_viscous_stress_sampled", double(mSolved.viscousStressSampled)},
+            {"step_interval", mCaptured.interval},
+            {"step_time", mCaptured.time},
+            {"step_report.pressure_drop", newestSolved().report.pressureDrop},
+            {"step_report.superficial_velocity", newestSolved().report.superficialVelocity},
+            {"step_report.iterations", double(newestSolved().report.iterations)},
+            {"step_report.continuity_residual", newestSolved().report.continuityResidual}};
 }
 
 ModelReport FluidCoupling::restore(PluginState& s)
@@ -54,17 +55,19 @@ ModelReport FluidCoupling::restore(PluginState& s)
     mLastFluidStep = std::uint64_t(scalar("last_fluid_step")), mFluidSteps = std::uint64_t(scalar("fluid_steps"));
     mClipEvents = std::uint64_t(scalar("clip_events")), mDemSteps = std::uint64_t(scalar("dem_steps"));
     mParticles = std::size_t(scalar("particles")), mResample = scalar("resample") != 0.0;
-    mStepPending = scalar("step_pending") != 0.0, mStepClipped = std::size_t(scalar("step_clipped"));
-    mViscousStressSampled = scalar("viscous_stress_sampled") != 0.0;
-    mStepViscousStressSampled = scalar("step_viscous_stress_sampled") != 0.0;
-    mStepInterval = scalar("step_interval"), mStepTime = scalar("step_time");
-    mStepReport = ModelReport{scalar("step_report.pressure_drop"), scalar("step_report.superficial_velocity"),
-                              int(scalar("step_report.iterations"))};
-    mStepReport.continuityResidual = scalar("step_report.continuity_residual");
+    mStepPending = scalar("step_pending") != 0.0;
+    SampledStep& newest = mStepPending ? mSolved : mSampled;
+    newest.clipped = std::size_t(scalar("step_clipped"));
+    mSampled.viscousStressSampled = scalar("viscous_stress_sampled") != 0.0;
+    mSolved.viscousStressSampled = scalar("step_viscous_stress_sampled") != 0.0;
+    mCaptured.interval = scalar("step_interval"), mCaptured.time = scalar("step_time");
+    newest.report = ModelReport{scalar("step_report.pressure_drop"), scalar("step_report.superficial_velocity"),
+                                int(scalar("step_report.iterations"))};
+    newest.report.continuityResidual = scalar("step_report.continuity_residual");
     const std::size_t cells = mGrid->size();
-    mEpsPrevious = column("eps_previous", cells), mEpsCurrent = column("eps_current", cells);
-    mStepEpsCurrent = column("step_eps_current", 0);
-    mStepRadii = column("step_radii", 0);
+    mEpsPrevious = column("eps_previous", cells), mSampled.voidFraction = column("eps_current", cells);
+    mSolved.voidFraction = column("step_eps_current", 0);
+    mCaptured.radii = column("step_radii", 0);
     mFields.turbulentKineticEnergy = column("turbulent_kinetic_energy", 0);
     mFields.dissipationRate = column("dissipation_rate", 0);
     for (const auto& [name, v] : vectorState(*this)) *v = unflatten(column(name.c_str(), 0));
@@ -77,14 +80,14 @@ ModelReport FluidCoupling::restore(PluginState& s)
         throw SetupError(std::string("[fluid]: ") + e.what());
     }
     // The weights of the last map, for the next exchange.
-    if (!mStepPositions.empty()) mVoids->map(mStepPositions, mStepRadii);
+    if (!mCaptured.positions.empty()) mVoids->map(mCaptured.positions, mCaptured.radii);
     // That map's filter started cold: the solves after it start where the run's did.
     std::vector<std::pair<std::string, std::vector<double>>> warm;
     for (auto& [name, v] : s)
         if (name.rfind("voids.", 0) == 0) warm.emplace_back(name.substr(6), std::move(v));
     mVoids->restoreWarmStarts(warm);
     if (mFluctuation) mFluctuation->restore(s);
-    return mStepReport;
+    return newest.report;
 }
 
 FluidTimings FluidCoupling::timings() const

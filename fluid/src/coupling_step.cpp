@@ -11,8 +11,9 @@ namespace pellet::fluid {
 void FluidCoupling::captureFluidStep(World& w, double interval)
 {
     auto& P = w.particles;
-    mStepInterval = interval;
-    mStepTime = w.time;
+    CapturedParticles& c = mCaptured;
+    c.interval = interval;
+    c.time = w.time;
     mMeanDrag.assign(P.size(), Vec3{});
     if (P.hasImplicitForce())
         for (std::size_t i = 0; i < P.size(); ++i) {
@@ -20,15 +21,15 @@ void FluidCoupling::captureFluidStep(World& w, double interval)
         }
     const bool spreadK = P.hasImplicitForce() && !mModel->layered() && mModel->usesDragCoefficient();
     if (spreadK)
-        mStepDragCoefficient = P.implicitForce.coefficients();
+        c.dragCoefficient = P.implicitForce.coefficients();
     else
-        mStepDragCoefficient.clear();
-    mStepSlipMomentum.clear();
+        c.dragCoefficient.clear();
+    c.slipMomentum.clear();
     if (spreadK && mSettings.implicitSlipExchange)
         for (std::size_t i = 0; i < P.size(); ++i)
-            mStepSlipMomentum.push_back(P.implicitForce.coefficient(i) * P.velocity[i]);
-    mStepPositions = P.position;
-    mStepRadii = P.radius;
+            c.slipMomentum.push_back(P.implicitForce.coefficient(i) * P.velocity[i]);
+    c.positions = P.position;
+    c.radii = P.radius;
 }
 
 void FluidCoupling::solveFluidStep()
@@ -39,40 +40,43 @@ void FluidCoupling::solveFluidStep()
         mVoids->spreadLayers(mMeanDrag, mExchangedDrag);
     } else {
         mVoids->spread(mMeanDrag, mExchangedDrag);
-        if (!mStepDragCoefficient.empty()) mVoids->spread(std::span<const double>(mStepDragCoefficient), mCellK);
-        if (!mStepSlipMomentum.empty()) {
+        if (!mCaptured.dragCoefficient.empty())
+            mVoids->spread(std::span<const double>(mCaptured.dragCoefficient), mCellK);
+        if (!mCaptured.slipMomentum.empty()) {
             // CFDEM's exchange: the fluid's drag -K_c (u - Us_c) with K_c Us_c = sum w K v; at
             // the step's start K_c u^n - sum w K v, the model's implicit drag the rest.
-            mVoids->spread(std::span<const Vec3>(mStepSlipMomentum), mCellSlipMomentum);
+            mVoids->spread(std::span<const Vec3>(mCaptured.slipMomentum), mCellSlipMomentum);
             for (std::size_t c = 0; c < mExchangedDrag.size(); ++c)
                 mExchangedDrag[c] = mCellK[c] * mFields.velocity[c] - mCellSlipMomentum[c];
         }
     }
     mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
-    mVoids->map(mStepPositions, mStepRadii);  // timed inside: deposit and filter
-    mStepEpsCurrent = mVoids->voidFraction(); // the step's start is the installed mEpsCurrent
-    mStepClipped = mVoids->clippedCells();
+    SampledStep& out = mSolved;
+    mVoids->map(mCaptured.positions, mCaptured.radii); // timed inside: deposit and filter
+    out.voidFraction = mVoids->voidFraction();         // the step's start is the installed one
+    out.clipped = mVoids->clippedCells();
 
     t0 = Clock::now();
-    ExchangeState exchange{&mStepEpsCurrent, &mEpsCurrent, nullptr, nullptr, nullptr};
+    ExchangeState exchange{&out.voidFraction, &mSampled.voidFraction, nullptr, nullptr, nullptr};
     (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
-    if (!mStepDragCoefficient.empty()) exchange.dragCoefficient = &mCellK;
-    mStepReport = mModel->advance(*mGrid, mFluid, mStepTime - mStepInterval, mStepInterval, exchange, mFields);
+    if (!mCaptured.dragCoefficient.empty()) exchange.dragCoefficient = &mCellK;
+    const double interval = mCaptured.interval;
+    out.report = mModel->advance(*mGrid, mFluid, mCaptured.time - interval, interval, exchange, mFields);
     mCosts.model += since(t0);
-    mCosts.predictor += mStepReport.predictorSeconds;
-    mCosts.pressure += mStepReport.pressureSeconds;
-    mCosts.turbulence += mStepReport.turbulenceSeconds;
-    mCosts.predictorEvaluations += std::uint64_t(mStepReport.predictorEvaluations);
-    mCosts.pressureIterations += std::uint64_t(std::max(0, mStepReport.iterations));
+    mCosts.predictor += out.report.predictorSeconds;
+    mCosts.pressure += out.report.pressureSeconds;
+    mCosts.turbulence += out.report.turbulenceSeconds;
+    mCosts.predictorEvaluations += std::uint64_t(out.report.predictorEvaluations);
+    mCosts.pressureIterations += std::uint64_t(std::max(0, out.report.iterations));
     if (!allFinite(mFields.velocity) || !allFinite(mFields.pressureGradient))
         for (std::size_t c = 0; c < mGrid->size(); ++c)
             if (!isFinite(mFields.velocity[c]) || !isFinite(mFields.pressureGradient[c]))
                 throw StepFailure("the " + mModel->name() + " fluid model produced a non-finite field in cell " +
                                   std::to_string(c) + " at z = " + std::to_string(mGrid->center(c).z) + " m");
     checkCourantNumber();
-    prepareSampling(mStepSampledPressureGradient, mStepSampledViscousStress);
-    if (mSettings.overlap) mStepFluidVelocity = mFields.velocity;
+    prepareSampling(out);
+    if (mSettings.overlap) out.velocity = mFields.velocity;
 }
 
 void FluidCoupling::checkCourantNumber() const
@@ -84,13 +88,13 @@ void FluidCoupling::checkCourantNumber() const
         const double u = norm(mFields.velocity[c]);
         if (u > fastest) fastest = u, worst = c;
     }
-    const double courant = fastest * mStepInterval / h;
+    const double courant = fastest * mCaptured.interval / h;
     if (courant <= 10.0) return;
     const Vec3 x = mGrid->center(worst);
     std::ostringstream m;
     m << "the " << mModel->name() << " fluid model's velocity field ran away: |u| = " << fastest << " m/s in cell "
       << worst << " at (" << x.x << ", " << x.y << ", " << x.z << ") m (open fraction "
-      << mGrid->openVolume(worst) / mGrid->cellVolume() << ", void fraction " << mStepEpsCurrent[worst] << "), "
+      << mGrid->openVolume(worst) / mGrid->cellVolume() << ", void fraction " << mSolved.voidFraction[worst] << "), "
       << courant << " cells per fluid step; a fluid step shorter (coupling_interval), "
       << "implicit_drag = true or a smoother void fraction (void_fraction = \"diffusion\") may hold it";
     throw StepFailure(m.str());
@@ -100,35 +104,30 @@ void FluidCoupling::installFluidStep(World& w)
 {
     settle();
     mStepPending = false;
-    mEpsPrevious.swap(mEpsCurrent);
-    mEpsCurrent.swap(mStepEpsCurrent);
-    mSampledPressureGradient.swap(mStepSampledPressureGradient);
-    mSampledViscousStress.swap(mStepSampledViscousStress);
-    mViscousStressSampled = mStepViscousStressSampled;
-    if (mSettings.overlap) mFluidVelocity.swap(mStepFluidVelocity);
-    if (mStepClipped > 0) {
+    std::swap(mSampled, mSolved);
+    mEpsPrevious.swap(mSolved.voidFraction); // the one installed until now; mSolved's is scratch
+    if (mSampled.clipped > 0) {
         ++mClipEvents;
         if (mClipEvents == 1 || mClipEvents % 1000 == 0)
-            std::cerr << "warning: [fluid] t = " << w.time << " s: " << mStepClipped
+            std::cerr << "warning: [fluid] t = " << w.time << " s: " << mSampled.clipped
                       << " cells below min_void_fraction = " << mSettings.voids.minVoidFraction << " were clipped ("
                       << mClipEvents << " fluid steps so far)\n";
     }
     mResample = true;
     ++mFluidSteps;
-    publish(w, mStepReport);
+    publish(w, mSampled.report);
 }
 
-void FluidCoupling::prepareSampling(std::vector<Vec3>& pressureGradient, std::vector<Vec3>& viscousStress)
+void FluidCoupling::prepareSampling(SampledStep& step)
 {
     auto t0 = Clock::now();
     const double filterBefore = mVoids->filterSeconds();
-    adjoint(mFields.pressureGradient, pressureGradient);
-    const bool stress = mSettings.forces.viscousStress && hasNonZero(mFields.viscousStress);
-    if (stress)
-        adjoint(mFields.viscousStress, viscousStress);
+    adjoint(mFields.pressureGradient, step.pressureGradient);
+    step.viscousStressSampled = mSettings.forces.viscousStress && hasNonZero(mFields.viscousStress);
+    if (step.viscousStressSampled)
+        adjoint(mFields.viscousStress, step.viscousStress);
     else
-        viscousStress.assign(mModel->layered() ? std::size_t(mGrid->layers()) : mGrid->size(), Vec3{});
-    (&viscousStress == &mSampledViscousStress ? mViscousStressSampled : mStepViscousStressSampled) = stress;
+        step.viscousStress.assign(mModel->layered() ? std::size_t(mGrid->layers()) : mGrid->size(), Vec3{});
     mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 }
 

@@ -63,22 +63,42 @@ public:
     void loadState(PluginState state) override { mRestored = std::move(state); }
 
 private:
+    /// What a fluid step takes from the particles, copied so that the DEM may go on: the
+    /// interval and its end, the positions and radii to map, and with an implicit drag that the
+    /// model spreads, each particle's K (and K v for CFDEM's exchange).
+    struct CapturedParticles {
+        double interval = 0.0, time = 0.0;
+        std::vector<Vec3> positions;
+        std::vector<double> radii, dragCoefficient;
+        std::vector<Vec3> slipMomentum;
+    };
+    /// A fluid step's results as the particles sample them: the void fraction at its end, the
+    /// pressure gradient and viscous stress through the deposit's adjoint (per cell, or per layer
+    /// for layered models), with overlap the fluid velocity (the next step changes the model's).
+    struct SampledStep {
+        std::vector<double> voidFraction;
+        std::vector<Vec3> pressureGradient, viscousStress, velocity;
+        bool viscousStressSampled = false; ///< whether viscousStress is non-zero anywhere
+        std::size_t clipped = 0;           ///< cells clipped by the step's map
+        ModelReport report;
+    };
+
     /// The Vec3 columns of the state, by name (the same list saves and restores them).
     template <class Self>
     using StateColumn = std::conditional_t<std::is_const_v<Self>, const std::vector<Vec3>, std::vector<Vec3>>;
     template <class Self> static std::vector<std::pair<std::string, StateColumn<Self>*>> vectorState(Self& self)
     {
-        return {{"sampled_pressure_gradient", &self.mSampledPressureGradient},
-                {"sampled_viscous_stress", &self.mSampledViscousStress},
-                {"step_sampled_pressure_gradient", &self.mStepSampledPressureGradient},
-                {"step_sampled_viscous_stress", &self.mStepSampledViscousStress},
-                {"fluid_velocity", &self.mFluidVelocity},
-                {"step_fluid_velocity", &self.mStepFluidVelocity},
+        return {{"sampled_pressure_gradient", &self.mSampled.pressureGradient},
+                {"sampled_viscous_stress", &self.mSampled.viscousStress},
+                {"step_sampled_pressure_gradient", &self.mSolved.pressureGradient},
+                {"step_sampled_viscous_stress", &self.mSolved.viscousStress},
+                {"fluid_velocity", &self.mSampled.velocity},
+                {"step_fluid_velocity", &self.mSolved.velocity},
                 {"velocity", &self.mFields.velocity},
                 {"pressure_gradient", &self.mFields.pressureGradient},
                 {"viscous_stress", &self.mFields.viscousStress},
                 {"held_force", &self.mHeldForce},
-                {"step_positions", &self.mStepPositions},
+                {"step_positions", &self.mCaptured.positions},
                 {"mean_drag", &self.mMeanDrag},
                 {"exchanged_drag", &self.mExchangedDrag}};
     }
@@ -133,7 +153,12 @@ private:
     void installFluidStep(World& w);
 
     /// The void fraction of the newest solved step: still the step's while it is pending.
-    const std::vector<double>& newestVoidFraction() const { return mStepPending ? mStepEpsCurrent : mEpsCurrent; }
+    const std::vector<double>& newestVoidFraction() const
+    {
+        return mStepPending ? mSolved.voidFraction : mSampled.voidFraction;
+    }
+    /// The newest solved step's report and clipped cells (saved for a restart).
+    const SampledStep& newestSolved() const { return mStepPending ? mSolved : mSampled; }
 
     /// Waits for a fluid step running on the worker.
     void settle() const
@@ -151,7 +176,7 @@ private:
     /// The fields whose forces the fluid's equations balance through eps (pressure gradient,
     /// viscous stress) are sampled through the adjoint of the deposit, so that the particles'
     /// share and the fluid's add up (docs/fluid.md, "Coupling").
-    void prepareSampling(std::vector<Vec3>& pressureGradient, std::vector<Vec3>& viscousStress);
+    void prepareSampling(SampledStep& step);
     /// The sampled fields are per cell, or per layer for a layered model, whose fields are
     /// uniform over each layer: their adjoint is then the 1D filter.
     void adjoint(const std::vector<Vec3>& field, std::vector<Vec3>& sampled);
@@ -186,25 +211,20 @@ private:
     std::optional<Grid> mGrid;
     std::optional<VoidFraction> mVoids;
     CellFields mFields;
-    std::vector<double> mEpsPrevious, mEpsCurrent, mCellVolumes, mCellK;
+    std::vector<double> mEpsPrevious, mCellVolumes, mCellK;
     std::vector<Vec3> mCellCenters;
     std::vector<double> mEpsP, mRe, mD, mFhat;
     std::vector<Vec3> mSlipTarget, mMeanDrag, mExchangedDrag;
-    std::vector<Vec3> mStepSlipMomentum, mCellSlipMomentum; ///< K v per particle and per cell (implicit_slip)
-    std::vector<Stencil> mStencils;                         ///< addFluidForces' scratch
-    std::vector<Vec3> mSampledPressureGradient, mSampledViscousStress; ///< per cell, or per layer (layered models)
-    // The fluid step being solved: its inputs, captured from the particles, and its results.
-    double mStepInterval = 0.0, mStepTime = 0.0;
-    std::vector<Vec3> mStepPositions, mStepSampledPressureGradient, mStepSampledViscousStress;
-    std::vector<double> mStepRadii, mStepDragCoefficient, mStepEpsCurrent;
-    std::size_t mStepClipped = 0;
-    bool mViscousStressSampled = false, mStepViscousStressSampled = false; ///< whether it is non-zero anywhere
-    ModelReport mStepReport;
-    bool mStepPending = false;
+    std::vector<Vec3> mCellSlipMomentum; ///< K v per cell (implicit_slip)
+    std::vector<Stencil> mStencils;      ///< addFluidForces' scratch
+    // The fluid step's two sides (docs/fluid.md, "Overlapped fluid steps"): the particles write
+    // mCaptured and read mSampled; the fluid step reads mCaptured and writes mSolved; the two
+    // meet only in captureFluidStep and installFluidStep, both on the particles' side with no
+    // step running (the worker waited for), where mSolved and mSampled are swapped.
+    CapturedParticles mCaptured;
+    SampledStep mSampled, mSolved;
+    bool mStepPending = false;            ///< mSolved holds a step not yet installed
     std::optional<PluginState> mRestored; ///< a restart's state, until setup() puts it back
-    /// Overlap: the fluid velocity the particles sample, and the solved step's copy of it (the
-    /// next step changes mFields); copied on the fluid's thread, swapped in on the particles'.
-    std::vector<Vec3> mFluidVelocity, mStepFluidVelocity;
     std::uint64_t mLastFluidStep = 0, mFluidSteps = 0, mClipEvents = 0;
     std::uint64_t mDemSteps = 0, mInterpolationTicks = 0;
     std::size_t mParticles = 0;
