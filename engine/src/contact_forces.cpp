@@ -369,8 +369,9 @@ template <class F> void dispatch(const ContactModel& m, F&& f)
 void World::computeForces()
 {
     const std::size_t n = particles.size();
+    StepView view = stepView();
     for (auto& p : plugins)
-        if (p->forcePhase() == ForcePhase::Body) p->addForces(*this);
+        if (p->forcePhase() == ForcePhase::Body) p->addForces(view);
     lap(Profile::Plugins);
 
     const double dt = settings.dt;
@@ -410,7 +411,7 @@ void World::computeForces()
     lap(Profile::Walls);
 
     for (auto& p : plugins)
-        if (p->forcePhase() == ForcePhase::AfterContacts) p->addForces(*this);
+        if (p->forcePhase() == ForcePhase::AfterContacts) p->addForces(view);
     lap(Profile::Plugins);
 }
 } // namespace pellet

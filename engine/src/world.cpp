@@ -138,8 +138,10 @@ bool World::advance()
     ++step;
     if (!finite || mPassedThrough) return stepFailed(finite);
     try {
+        StepView view = stepView();
         for (auto& p : plugins) {
-            p->afterStep(*this);
+            p->afterStep(view);
+            p->record(*this);
             lap(p->writesOutput() ? Profile::Output : Profile::Plugins);
         }
     } catch (const StepFailure& e) {

@@ -77,10 +77,10 @@ void FluidCoupling::setup(World& w, bool restarting)
     if (mSettings.overlap && tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1)
         mWorker.emplace();
     declareProbes(w.probes);
-    publish(w, report);
+    publish(w.probes, report);
 }
 
-void FluidCoupling::addFluidForces(World& w)
+void FluidCoupling::addFluidForces(StepView& w)
 {
     auto& P = w.particles;
     mParticles = P.size();
@@ -160,7 +160,7 @@ void FluidCoupling::addFluidForces(World& w)
     }
 }
 
-void FluidCoupling::afterStep(World& w)
+void FluidCoupling::afterStep(StepView& w)
 {
     if (w.step - mLastFluidStep < std::uint64_t(mSettings.interval)) return;
     const double interval = double(w.step - mLastFluidStep) * w.settings.dt;
@@ -178,8 +178,9 @@ void FluidCoupling::afterStep(World& w)
 void FluidCoupling::finish(World& w, RunStatus status)
 {
     settle();
-    if (mStepPending && status == RunStatus::Completed) installFluidStep(w);
-    reportTimings(w);
+    StepView view = w.stepView();
+    if (mStepPending && status == RunStatus::Completed) installFluidStep(view);
+    reportTimings(w.probes);
 }
 
 std::unique_ptr<Plugin> makeFluidCoupling(CouplingSettings settings, FluidProperties fluid, DragLaw law,

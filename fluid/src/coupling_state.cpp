@@ -162,22 +162,21 @@ void FluidCoupling::declareProbes(Probes& p)
                                        std::string("wall time of the phase ") + kPhases[k] + " since the start"});
 }
 
-void FluidCoupling::reportTimings(World& w) const
+void FluidCoupling::reportTimings(Probes& probes) const
 {
     if (mFluidSteps == 0) return;
     const FluidTimings t = timings();
     const double seconds[] = {t.deposit, t.filter, t.exchange, t.model, t.predictor, t.pressure, t.interpolation};
     static_assert(std::size(seconds) == std::size(kPhases));
-    for (std::size_t k = 0; k < std::size(seconds); ++k) w.probes.set(mProbes.phaseSeconds[k], seconds[k]);
+    for (std::size_t k = 0; k < std::size(seconds); ++k) probes.set(mProbes.phaseSeconds[k], seconds[k]);
 }
 
-void FluidCoupling::publish(World& w, const ModelReport& r) const
+void FluidCoupling::publish(Probes& p, const ModelReport& r) const
 {
     double dragParticles = 0.0, dragCells = 0.0;
     for (const auto& f : mMeanDrag) dragParticles += f.z;
     for (const auto& f : mExchangedDrag) dragCells += f.z;
     const ProbeHandles& h = mProbes;
-    Probes& p = w.probes;
     p.set(h.pressureDrop, r.pressureDrop);
     p.set(h.superficialVelocity, r.superficialVelocity);
     p.set(h.minVoidFraction, mVoids->minimum());

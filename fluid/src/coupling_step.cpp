@@ -8,7 +8,7 @@
 
 namespace pellet::fluid {
 
-void FluidCoupling::captureFluidStep(World& w, double interval)
+void FluidCoupling::captureFluidStep(StepView& w, double interval)
 {
     auto& P = w.particles;
     CapturedParticles& c = mCaptured;
@@ -100,7 +100,7 @@ void FluidCoupling::checkCourantNumber() const
     throw StepFailure(m.str());
 }
 
-void FluidCoupling::installFluidStep(World& w)
+void FluidCoupling::installFluidStep(StepView& w)
 {
     settle();
     mStepPending = false;
@@ -115,7 +115,7 @@ void FluidCoupling::installFluidStep(World& w)
     }
     mResample = true;
     ++mFluidSteps;
-    publish(w, mSampled.report);
+    publish(w.probes, mSampled.report);
 }
 
 void FluidCoupling::prepareSampling(SampledStep& step)

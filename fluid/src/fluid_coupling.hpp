@@ -108,7 +108,7 @@ private:
     std::vector<std::pair<std::string, double>> scalarState() const;
 
 public:
-    void addForces(World& w) override
+    void addForces(StepView& w) override
     {
         const std::uint64_t t0 = Profile::now(); // every step: the cheap clock
         if (mSettings.holdBetweenFluidSteps && !mResample && mParticles == w.particles.size())
@@ -125,9 +125,9 @@ public:
         for (std::size_t i = 0; i < P.size(); ++i) P.force[i] += mHeldForce[P.id[i]];
     }
 
-    void addFluidForces(World& w);
+    void addFluidForces(StepView& w);
 
-    void afterStep(World& w) override;
+    void afterStep(StepView& w) override;
 
     void finish(World& w, RunStatus status) override;
 
@@ -136,7 +136,7 @@ private:
 
     /// What a fluid step needs from the particles, copied so that the DEM may go on: the drag
     /// the fluid gave each over the interval, their positions and radii.
-    void captureFluidStep(World& w, double interval);
+    void captureFluidStep(StepView& w, double interval);
 
     /// The fluid step from the captured particles: the drag spread with the weights of the last
     /// map (the cells' sum is the particles' sum, to round-off), the void fraction mapped again,
@@ -150,7 +150,7 @@ private:
     void checkCourantNumber() const;
 
     /// The solved step becomes what the particles sample (rethrows the step's failure).
-    void installFluidStep(World& w);
+    void installFluidStep(StepView& w);
 
     /// The void fraction of the newest solved step: still the step's while it is pending.
     const std::vector<double>& newestVoidFraction() const
@@ -166,7 +166,7 @@ private:
         if (mWorker) mWorker->wait();
     }
 
-    void reportTimings(World& w) const;
+    void reportTimings(Probes& probes) const;
 
     /// A periodic scene makes the fluid's box periodic along the same axes: the box must be the
     /// periodic box there, and only the plug model (no inlet, outlet or walls to speak of) runs
@@ -201,7 +201,7 @@ private:
         std::array<Probes::Handle, 7> phaseSeconds; ///< in the order of FluidTimings' phases
     };
     void declareProbes(Probes& probes);
-    void publish(World& w, const ModelReport& r) const;
+    void publish(Probes& probes, const ModelReport& r) const;
     ProbeHandles mProbes;
 
     CouplingSettings mSettings;

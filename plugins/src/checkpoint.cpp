@@ -207,7 +207,7 @@ public:
         mEvery = std::max<std::uint64_t>(1, std::uint64_t(std::llround(mInterval / w.settings.dt)));
     }
     bool writesOutput() const override { return true; }
-    void afterStep(World& w) override
+    void record(const World& w) override
     {
         if (w.step % mEvery == 0) writeCheckpoint(w, mPath);
     }

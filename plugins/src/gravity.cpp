@@ -14,9 +14,9 @@ public:
     std::string_view name() const override { return "gravity"; }
     ForcePhase forcePhase() const override { return ForcePhase::Body; }
     std::optional<Vec3> uniformAcceleration() const override { return mG; }
-    void addForces(World& w) override
+    void addForces(StepView& s) override
     {
-        auto& P = w.particles;
+        auto& P = s.particles;
         forEachIndex(
             P.size(), [&](std::size_t i) { P.force[i] += P.mass[i] * mG; }, kLightInlineMax);
     }

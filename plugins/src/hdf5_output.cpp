@@ -86,7 +86,7 @@ public:
     }
 
     bool writesOutput() const override { return true; }
-    void afterStep(World& w) override
+    void record(const World& w) override
     {
         if (w.step >= mNextSeries) {
             sample(w);

@@ -7,6 +7,7 @@
 
 #include "pellet/engine/vec3.hpp"
 
+#include <cstdint>
 #include <map>
 #include <optional>
 #include <stdexcept>
@@ -18,6 +19,20 @@
 namespace pellet {
 
 class World;
+class ParticleStore;
+class Probes;
+struct EngineSettings;
+
+/// What a plugin's per-step hooks may touch: the particles (their forces, and the columns the
+/// plugin owns, as the implicit force), the clock and the engine's settings to read, and the
+/// probes. Set-up sees the whole World; outputs and checkpoints read it (record()).
+struct StepView {
+    ParticleStore& particles;
+    double time;        ///< [s], of the state the hook sees
+    std::uint64_t step; ///< steps completed
+    const EngineSettings& settings;
+    Probes& probes;
+};
 
 enum class ForcePhase {
     None,          ///< adds no force
@@ -59,10 +74,13 @@ public:
     virtual ForcePhase forcePhase() const { return ForcePhase::None; }
     /// Adds to world.particles.force/torque; called every step in forcePhase(). Must write
     /// only per-particle entries it owns by index, so that the result is thread-count independent.
-    virtual void addForces(World& /*world*/) {}
-    /// After each completed step.
-    virtual void afterStep(World& /*world*/) {}
-    /// True for a plugin that writes files (output, checkpoints): its afterStep is timed as the
+    virtual void addForces(StepView& /*step*/) {}
+    /// After each completed step: a plugin that acts on the particles (the fluid's step).
+    virtual void afterStep(StepView& /*step*/) {}
+    /// After each completed step, after afterStep: a plugin that writes what it reads (outputs,
+    /// checkpoints).
+    virtual void record(const World& /*world*/) {}
+    /// True for a plugin that writes files (output, checkpoints): its hooks are timed as the
     /// step's output phase (Profile::Output), the others' as the plugins phase.
     virtual bool writesOutput() const { return false; }
     /// Once, at the end of the run (also after a failure, with the status).

@@ -81,6 +81,8 @@ public:
     /// Scalars that plugins publish (a fluid's pressure drop, say) and outputs record in their
     /// time series, each declared with its unit.
     Probes probes;
+    /// The part of the world a plugin's per-step hooks see.
+    StepView stepView() { return {particles, time, step, settings, probes}; }
 
     /// Prepares the contact tables, builds the neighbour list and computes the forces of the
     /// current state, so that the first step can start. Call after particles are in place.
@@ -97,7 +99,7 @@ public:
     ///  4. the forces: plugins before the contacts (body forces), the pair and wall kernels
     ///     (contact_forces.cpp), plugins after them (the fluid's forces);
     ///  5. second half kick (integration.cpp), time and step advanced;
-    ///  6. the plugins' afterStep (outputs, the fluid step, insertion).
+    ///  6. the plugins' afterStep (the fluid step) and record (outputs, checkpoints).
     /// Returns false (and sets failure()) when the step blew up: the state became non-finite, or
     /// a sphere passed through another or a wall (overlap above half the smaller diameter). The
     /// state is then that of the failed step; plugins do not see it.
