@@ -11,6 +11,7 @@ Usage: /usr/bin/python3 analyze_plots.py OUTPUT.analysis.json PREFIX
 """
 import json
 import sys
+import textwrap
 
 import matplotlib
 
@@ -52,10 +53,15 @@ def views(a, prefix):
 
 def shell_axes(a, title):
     sh = a["shell"]
-    fig, ax = plt.subplots(figsize=(9, 5))
+    # The unwrapped shell at equal scales: the figure takes its proportions (a tall shell in a
+    # wide figure left most of it empty), plus room for the labels and a colour bar.
+    z = [q["z"] for q in sh["points"]] or [0.0]
+    width, tall = sh["period"] * 100, (max(z) - min(z)) * 100 + 2
+    fig, ax = plt.subplots(figsize=(min(12, max(4.5, 5.5 * width / tall + 3)), 6))
     ax.set_xlim(0, sh["period"] * 100)
     ax.set_aspect("equal")
-    ax.set(xlabel="arc length r theta [cm]", ylabel="z [cm]", title=title)
+    ax.set(xlabel="arc length r theta [cm]", ylabel="z [cm]")
+    ax.set_title(textwrap.fill(title, 45), fontsize=9)
     return fig, ax, sh
 
 
@@ -133,7 +139,7 @@ def diagnostics(a, prefix):
         ax2 = ax.twinx()
         ax2.plot(a["bed_height"]["time"], a["wall_layer"]["value"], "-", color="tab:red", lw=0.8)
         ax2.set_ylabel("fraction in the wall layer", color="tab:red")
-        ax2.set_ylim(0, 1)
+        ax2.set_ylim(0, 1.05)  # a whole wall layer (1) stays off the frame
     if "radial_distribution" in a:
         rd = a["radial_distribution"]
         ax = axes[1, 0]
