@@ -11,6 +11,7 @@ Each picture is written beside RESULTS.csv as plot-KIND-X-Y.png. Only cases whos
 """
 import collections
 import csv
+import json
 import math
 import os
 import sys
@@ -78,6 +79,15 @@ def regime_plot(rows, x, y, ax, failed=()):
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
 
 
+def sweep_name(path):
+    """The sweep's name from results.json beside results.csv, else the folder's."""
+    try:
+        with open(os.path.join(os.path.dirname(path), "results.json")) as f:
+            return json.load(f)["sweep"]
+    except (OSError, ValueError, KeyError):
+        return os.path.basename(os.path.dirname(os.path.abspath(path)))
+
+
 def main():
     if len(sys.argv) < 3:
         sys.exit(__doc__)
@@ -94,8 +104,7 @@ def main():
             regime_plot(done, x, y, ax, [r for r in rows if r["status"] not in ("done", "not_run")])
         else:
             mean_plot(done, header, x, y, ax)
-        ax.set_title(f"{os.path.basename(os.path.dirname(os.path.abspath(path)))}: {len(done)} of {len(rows)} cases",
-                     fontsize=9)
+        ax.set_title(f"{sweep_name(path)}: {len(done)} of {len(rows)} cases", fontsize=9)
         fig.tight_layout()
         fig.savefig(os.path.join(os.path.dirname(path), f"plot-{kind}-{x}-{y}.png"), dpi=120)
         plt.close(fig)
