@@ -1,9 +1,8 @@
 // pellet-scaling: cost per particle-step and memory per particle against N, on 1 and 2 threads:
 // (1) dense synthetic beds of 1e3 to 1e6 spheres (a slightly compressed jittered cubic lattice of
 // 1 mm spheres in contact, 3 contacts per particle, no walls); (2) the 200k box bed of
-// the box benchmark from its exact initial state (analysis/bench/data/box_200k.csv.gz), tiled side by side in x and y to 0.4, 0.8
-// and 1.0 million spheres (its walls dropped, no gravity: the contact work is the same), in
-// Morton order.
+// the box benchmark from its exact initial state (analysis/bench/data/box_200k.csv.gz), tiled side by side in x and y
+// to 0.4, 0.8 and 1.0 million spheres (its walls dropped, no gravity: the contact work is the same), in Morton order.
 // Small lattice beds (343 and 2197 spheres) show where a second thread starts to pay: their
 // runs are repeated from the initial state until 1e6 particle-steps are timed (more steps would
 // time a different bed: unconfined, the lattice decompresses).
@@ -79,7 +78,7 @@ void tiledBox(int steps, std::size_t maxN)
     Scene scene;
     try {
         scene = loadScene(path, builtinRegistry());
-        prepareScene(scene, false, false);
+        prepareScene(scene, false, PluginSetup::InsertionsOnly);
     } catch (const std::exception& e) {
         std::cout << "scaling tiled: skipped (" << e.what() << ")" << std::endl;
         return;

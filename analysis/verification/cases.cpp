@@ -16,7 +16,10 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr double kPi = std::numbers::pi;
 const std::string kChungOoi = "Chung & Ooi, Granular Matter 13 (2011) 643";
 
-Scene load(const std::string& name) { return loadPrepared(gSource / "scenarios/cases/verification" / name, {}, false); }
+Scene load(const std::string& name)
+{
+    return loadPrepared(gSource / "scenarios/cases/verification" / name, {}, PluginSetup::InsertionsOnly);
+}
 
 Check rel(std::string bench, std::string what, double expected, double measured, double tol, std::string source)
 {
@@ -126,12 +129,12 @@ Results elasticImpact(const std::string& scene, const std::string& bench, bool w
     const Hertz exact = hertz(pair, speed);
     const Impact got = runImpact(*s.world, 100000);
     Results r;
-    r.checks.push_back(
-        rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol, "Hertz theory (Johnson, Contact Mechanics, 1985)"));
-    r.checks.push_back(
-        rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol, "Hertz theory (Johnson, Contact Mechanics, 1985)"));
-    r.checks.push_back(
-        rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol, "Hertz theory (Johnson, Contact Mechanics, 1985)"));
+    r.checks.push_back(rel(bench, "F_max [N] (analytic)", exact.force, got.maxForce, kHertzTol,
+                           "Hertz theory (Johnson, Contact Mechanics, 1985)"));
+    r.checks.push_back(rel(bench, "delta_max [m] (analytic)", exact.overlap, got.maxOverlap, kHertzTol,
+                           "Hertz theory (Johnson, Contact Mechanics, 1985)"));
+    r.checks.push_back(rel(bench, "t_c [s] (analytic)", exact.duration, got.duration, kHertzTol,
+                           "Hertz theory (Johnson, Contact Mechanics, 1985)"));
     r.checks.push_back(rel(bench, "F_max [N] (published)", published.force, got.maxForce, kHertzTol, kChungOoi));
     r.checks.push_back(
         rel(bench, "delta_max [m] (published)", published.overlap, got.maxOverlap, kHertzTol, kChungOoi));
@@ -276,10 +279,10 @@ Results chungOoi5()
         spin.expected.push_back(sliding ? 5.0 : kNaN);
         if (!sliding) continue;
         const std::string b = "Chung & Ooi 5, psi = " + std::to_string(int(psi));
-        r.checks.push_back(
-            rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01, "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
-        r.checks.push_back(
-            rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01, "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
+        r.checks.push_back(rel(b, "V_s'/(mu V_n')", psi - 7.0, measuredRecoil, 0.01,
+                               "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
+        r.checks.push_back(rel(b, "R omega'/(mu V_n)", 5.0, measuredSpin, 0.01,
+                               "rigid-body sliding (Chung & Ooi 2011; Thornton et al. 2011)"));
     }
     r.curves.push_back(recoil);
     r.curves.push_back(spin);
@@ -359,9 +362,10 @@ Results slidingToRolling()
         }
         const std::string b = "sliding to rolling, dt = " + std::to_string(dt).substr(0, 7) +
                               " s, nu = " + std::to_string(nu).substr(0, 4);
+        r.checks.push_back(rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01,
+                               "rigid-body theory: a sphere sliding on a plane"));
         r.checks.push_back(
-            rel(b, "v_final / v0", 5.0 / 7.0, w.particles.velocity[0].x / v0, 0.01, "rigid-body theory: a sphere sliding on a plane"));
-        r.checks.push_back(rel(b, "t_roll [s]", tRoll, rolledAt, 0.01, "rigid-body theory: a sphere sliding on a plane"));
+            rel(b, "t_roll [s]", tRoll, rolledAt, 0.01, "rigid-body theory: a sphere sliding on a plane"));
     }
     return r;
 }
@@ -552,7 +556,7 @@ Results janssen(bool quick)
         // Settle (first stage), then lower the bottom (second stage) and average its load over the
         // last 40 % of the lowering, when the bed slides steadily along the whole wall.
         Scene sc = loadPrepared(gSource / "scenarios/cases/verification" / ("janssen_" + std::to_string(n) + ".toml"),
-                                {}, true);
+                                {}, PluginSetup::All);
         World& w = *sc.world;
         const std::vector<Stage> settleOnly(sc.stages.begin(), sc.stages.begin() + 1);
         if (runStages(w, settleOnly, false, {}).status != RunStatus::Completed) throw std::runtime_error(*w.failure());

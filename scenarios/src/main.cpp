@@ -108,14 +108,10 @@ int check(const std::string& path, const Overrides& overrides)
 {
     RunOptions opt;
     opt.overrides = overrides;
-    Scene sc = loadPrepared(path, opt, false);
     // The plugins that write no files are set up as a run would set them up (the fluid checks its
     // grid and settings against the particles there); outputs and checkpoints are not, so that
     // check writes nothing.
-    World& w = *sc.world;
-    for (std::size_t k = 0; k < w.plugins.size(); ++k)
-        if (sc.pluginKinds[k] == PluginKind::BodyForce || sc.pluginKinds[k] == PluginKind::Fluid)
-            w.plugins[k]->setup(w, false);
+    Scene sc = loadPrepared(path, opt, PluginSetup::AllButWriters);
     std::cout << path << ": valid\n";
     printScales(std::cout, sc);
     double total = 0.0;
@@ -177,11 +173,13 @@ void printInfo(bool markdown, bool sweepKeys)
                           << " | " << range(p) << " | " << p.doc << " |\n";
         } else {
             std::cout << "  " << title << ": " << doc << "\n";
-            for (const auto& p : params)
+            for (const auto& p : params) {
+                const std::string allowed = range(p);
                 std::cout << "      " << std::left << std::setw(28) << p.key << typeName(p.type)
                           << (p.unit.empty() || p.unit == "-" ? "" : " [" + p.unit + "]")
                           << (p.fallback ? " = " + value(*p.fallback) : (p.optional ? "" : " (required)"))
-                          << (range(p).empty() ? "" : "; allowed: " + range(p)) << "\n";
+                          << (allowed.empty() ? "" : "; allowed: " + allowed) << "\n";
+            }
         }
     };
     if (sweepKeys) {
@@ -312,7 +310,7 @@ int run(const std::string& path, const std::string& out, const std::string& rest
                 << ",\"kinetic_energy\":" << p.kineticEnergy << ",\"eta_seconds\":" << p.etaSeconds << "}" << std::endl;
     };
 
-    Scene sc = loadPrepared(path, opt, true);
+    Scene sc = loadPrepared(path, opt, PluginSetup::All);
     if (!logPath.empty()) {
         log.open(logPath);
         if (!log) throw SceneError(logPath + ": cannot write the log file");

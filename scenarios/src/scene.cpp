@@ -406,7 +406,7 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
     return scene;
 }
 
-void prepareScene(Scene& scene, bool restarting, bool setupOthers)
+void prepareScene(Scene& scene, bool restarting, PluginSetup which)
 {
     World& w = *scene.world;
     const std::string file = scene.path.string();
@@ -477,9 +477,11 @@ void prepareScene(Scene& scene, bool restarting, bool setupOthers)
             throw SceneError(s.str());
         }
 
-    if (!setupOthers) return;
+    if (which == PluginSetup::InsertionsOnly) return;
     for (std::size_t k = 0; k < w.plugins.size(); ++k)
-        if (scene.pluginKinds[k] != PluginKind::Insertion) w.plugins[k]->setup(w, restarting);
+        if (scene.pluginKinds[k] != PluginKind::Insertion &&
+            (which == PluginSetup::All || !w.plugins[k]->writesOutput()))
+            w.plugins[k]->setup(w, restarting);
 }
 
 } // namespace pellet

@@ -60,11 +60,15 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
 Scene loadSceneText(std::string text, const std::filesystem::path& path, const Registry& registry,
                     const LoadOptions& options = {});
 
+/// Which plugins prepareScene sets up after the insertions: none, those that write no files
+/// (body forces, the fluid: what `pellet check` validates), or all (outputs create their files
+/// in setup()).
+enum class PluginSetup { InsertionsOnly, AllButWriters, All };
+
 /// Calls setup() of the insertion plugins, then fixes dt and the skin from the particles (and
-/// checks that every pair of materials that can meet has an interaction), then, if
-/// setupOthers, calls setup() of the other plugins (outputs create their files there).
-/// Throws SceneError (bad input) or SetupError.
-void prepareScene(Scene& scene, bool restarting, bool setupOthers = true);
+/// checks that every pair of materials that can meet has an interaction), then calls setup() of
+/// the other plugins `which` names. Throws SceneError (bad input) or SetupError.
+void prepareScene(Scene& scene, bool restarting, PluginSetup which = PluginSetup::All);
 
 /// The declarations of the scene's own tables, for the reference documentation.
 struct TableDoc {

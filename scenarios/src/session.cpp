@@ -22,14 +22,14 @@ const Registry& builtinRegistry()
     return r;
 }
 
-Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& options, bool setupOthers)
+Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& options, PluginSetup which)
 {
     LoadOptions lo;
     lo.outputPath = options.outputPath;
     lo.overrides = options.overrides;
     Scene scene = loadScene(scenePath, builtinRegistry(), lo);
     if (!options.restartFrom) {
-        prepareScene(scene, false, setupOthers);
+        prepareScene(scene, false, which);
         return scene;
     }
     World& w = *scene.world;
@@ -39,7 +39,7 @@ Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& opt
     } catch (const std::runtime_error& e) {
         throw SceneError(options.restartFrom->string() + ": cannot restart: " + e.what());
     }
-    prepareScene(scene, true, setupOthers);
+    prepareScene(scene, true, which);
     if (restored.dt != w.settings.dt) {
         std::ostringstream s;
         s << options.restartFrom->string() << ": written with dt = " << restored.dt << " s, but the scene now gives "
@@ -52,7 +52,7 @@ Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& opt
 
 Session runScene(const std::filesystem::path& scenePath, const RunOptions& options)
 {
-    Session s{loadPrepared(scenePath, options, true), {}};
+    Session s{loadPrepared(scenePath, options, PluginSetup::All), {}};
     s.outcome = runStages(*s.scene.world, s.scene.stages, options.restartFrom.has_value(), options.progress,
                           options.progressInterval);
     return s;
@@ -68,14 +68,13 @@ BenchResult benchScene(const std::filesystem::path& scenePath, std::uint64_t ste
     RunOptions options;
     options.outputPath = outputPath;
     options.overrides = overrides;
-    Scene sc = loadPrepared(scenePath, options, false);
+    Scene sc = loadPrepared(scenePath, options, PluginSetup::AllButWriters);
     World& w = *sc.world;
     std::vector<std::unique_ptr<Plugin>> kept;
     for (std::size_t k = 0; k < w.plugins.size(); ++k) {
         const bool writes = w.plugins[k]->writesOutput();
         if (writes && !outputPath) continue;
-        // Insertions have set up theirs; the fluid builds its grid in setup(), outputs open files.
-        if (sc.pluginKinds[k] == PluginKind::Fluid || writes) w.plugins[k]->setup(w, false);
+        if (writes) w.plugins[k]->setup(w, false); // outputs open their files here
         kept.push_back(std::move(w.plugins[k]));
     }
     w.plugins = std::move(kept);

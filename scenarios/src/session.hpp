@@ -29,7 +29,7 @@ struct Session {
 };
 
 /// Loads and prepares a scene without running it (for `pellet check` and tests).
-Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& options, bool setupOthers);
+Scene loadPrepared(const std::filesystem::path& scenePath, const RunOptions& options, PluginSetup which);
 
 /// A timed run of a scene's particles and contacts without its outputs (`pellet bench`).
 struct BenchResult {

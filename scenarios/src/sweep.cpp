@@ -219,7 +219,7 @@ double estimatedCpuSeconds(const SweepPlan& plan, const SweepCase& c)
 {
     RunOptions opt;
     opt.overrides = c.overrides;
-    const Scene sc = loadPrepared(plan.scene, opt, false);
+    const Scene sc = loadPrepared(plan.scene, opt, PluginSetup::InsertionsOnly);
     double duration = 0.0;
     for (const auto& st : sc.stages) duration += st.duration;
     const double steps = duration / sc.world->settings.dt;

@@ -605,8 +605,9 @@ TEST(FluidCoupling, APreparedShellHoldsAtTheStudysVelocityAndAShortOneIsLiftedFa
 {
     // docs/study.md, "Prepared shells": a hexagonal wall lattice of 300 spheres (30 rings, top at
     // 15.11 cm) stays at rest at U = 0.132 m/s, the fluid taking the open core and carrying only
-    // part of the buoyant weight (0.35 W' over the 60-s hold); 100 spheres (10 rings, 5.11 cm)
-    // are lifted and fluidized at 0.2 m/s (7.8 cm over the hold). 8 s holds.
+    // part of the buoyant weight (0.350 W' over the 60-s hold, sweeps/shell_melting.toml; a shell
+    // at rest has reached that share by the end of the ramp); 100 spheres (10 rings, 5.11 cm) are
+    // lifted and fluidized at 0.2 m/s (7.8 cm over the hold). 8 s holds.
     test::TempDir dir("shell");
     {
         const Session tall = runPreparedShell(dir, 300, 0.132, 8.0);
@@ -620,8 +621,7 @@ TEST(FluidCoupling, APreparedShellHoldsAtTheStudysVelocityAndAShortOneIsLiftedFa
         }
         EXPECT_LT(fastest, 1e-3) << "a shell at rest";
         const double carried = w.probes.at("fluid/pressure_drop") * pi * 0.0127 * 0.0127 / weight;
-        EXPECT_GT(carried, 0.1);
-        EXPECT_LT(carried, 0.7) << "the fluid does not carry the shell";
+        EXPECT_NEAR(carried, 0.350, 0.02) << "the fluid's share of a shell at rest";
         std::cout << "the fluid carries " << carried << " of the prepared shell's buoyant weight\n";
     }
     const Session shortShell = runPreparedShell(dir, 100, 0.2, 8.0);

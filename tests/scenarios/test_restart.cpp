@@ -21,7 +21,7 @@ TEST(Restart, ContinuingFromACheckpointIsBitwiseIdentical)
     // Interrupted after the first stage, checkpointed, then continued in a new process state.
     const auto ck = dir.path / "ck.h5";
     {
-        Scene sc = loadPrepared(scene, {}, true);
+        Scene sc = loadPrepared(scene, {}, PluginSetup::All);
         const std::vector<Stage> firstOnly(sc.stages.begin(), sc.stages.begin() + 1);
         ASSERT_EQ(runStages(*sc.world, firstOnly, false, {}).status, RunStatus::Completed);
         writeCheckpoint(*sc.world, ck);
@@ -40,7 +40,7 @@ TEST(Restart, ACheckpointOfAnotherSceneIsRefused)
     test::TempDir dir("restart-bad");
     const auto ck = dir.path / "ck.h5";
     {
-        Scene sc = loadPrepared(test::sourceDir() / "tests/data/scenes/pour_two_stages.toml", {}, true);
+        Scene sc = loadPrepared(test::sourceDir() / "tests/data/scenes/pour_two_stages.toml", {}, PluginSetup::All);
         sc.world->initialize();
         writeCheckpoint(*sc.world, ck);
     }

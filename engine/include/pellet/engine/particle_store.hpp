@@ -39,7 +39,6 @@ public:
     }
     double coefficient(std::size_t i) const { return mCoefficient[i]; }
     const std::vector<double>& coefficients() const { return mCoefficient; }
-    const Vec3& target(std::size_t i) const { return mTarget[i]; }
     const std::vector<Vec3>& impulses() const { return mImpulse; }
     /// The momentum the force gave particle i since the last take [N s]; zero from now on.
     Vec3 takeImpulse(std::size_t i)

@@ -53,11 +53,10 @@ public:
     /// std::out_of_range naming the declared probes when there is none.
     double at(std::string_view name) const
     {
-        std::string known;
-        for (std::size_t k = 0; k < mSpecs.size(); ++k) {
+        for (std::size_t k = 0; k < mSpecs.size(); ++k)
             if (mSpecs[k].name == name) return mValues[k];
-            known += (k ? ", " : "") + mSpecs[k].name;
-        }
+        std::string known;
+        for (const auto& s : mSpecs) known += (known.empty() ? "" : ", ") + s.name;
         throw std::out_of_range("no probe " + std::string(name) + " (declared: " + (known.empty() ? "none" : known) +
                                 ")");
     }
