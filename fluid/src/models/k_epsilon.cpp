@@ -112,7 +112,8 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
     mProduction.resize(n);
     mB.resize(n);
     forCells(n, [&](std::size_t c) { mProduction[c] = mNut[c] * strainRate2(u, c); });
-    const std::vector<double> kOld = mK, eOld = mE;
+    mKOld = mK, mEOld = mE; // into the kept arrays: no allocation per step
+    const std::vector<double>&kOld = mKOld, &eOld = mEOld;
     // The wall functions first: their k and e are fixed values of the wall cells' rows, which
     // is what the interior cells balance against (as after each explicit sub-step).
     updateWalls(fluid, u);

@@ -68,7 +68,7 @@ private:
     std::vector<double> mK, mE, mNut, mWall;
     std::vector<char> mWallCell;
     StencilMatrix mA; ///< implicitTransport: the system of one field
-    std::vector<double> mB, mProduction;
+    std::vector<double> mB, mProduction, mKOld, mEOld;
     BiCGStabWork<double> mWork;
 };
 

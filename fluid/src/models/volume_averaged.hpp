@@ -232,6 +232,10 @@ private:
     std::vector<double> mDragRate;     ///< beta_c / (rho V_c) of the implicit drag [1/s]
     const std::vector<double> mNoRate; ///< the explicit drag's (none)
     std::vector<Vec3> mSource;         ///< implicit_euler: the explicit part per cell
+    // Work arrays kept between fluid steps: fields of 3e5 values, allocated afresh each step,
+    // came back from the allocator as new pages, and their first touch cost 10 % of the step.
+    std::vector<double> mRhs, mPhi;            ///< the projection's b and phi
+    std::vector<double> mStressIn, mStressOut; ///< eps u and its Laplacian, flat (3 n)
     ImplicitMomentum mImplicitMomentum;
     const std::vector<double>* mEpsOld = nullptr; ///< eps at the start of the fluid step
     double mDt = 1.0;

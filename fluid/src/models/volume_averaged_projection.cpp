@@ -45,7 +45,8 @@ int VolumeAveraged::project(double t, double dt, const std::vector<double>& epsO
             }
         }
     });
-    std::vector<double> b(n), phiv;
+    std::vector<double>&b = mRhs, &phiv = mPhi;
+    b.resize(n);
     forCells(n, [&](std::size_t c) { b[c] = (rho / dt) * divergence(c, t, dt, epsOld); });
     const int iterations = mPressure->solve(b, phiv, mSettings.pressureTolerance);
     forCells(n, [&](std::size_t c) {
@@ -111,7 +112,8 @@ void VolumeAveraged::updateFields(CellFields& fields)
     fields.velocity = mU;
     fields.pressureGradient = mGradP;
     // div tau = mu lap u, from the same stencil without eps.
-    std::vector<double> y(3 * n), lap(3 * n);
+    std::vector<double>&y = mStressIn, &lap = mStressOut;
+    y.resize(3 * n), lap.resize(3 * n);
     forCells(n, [&](std::size_t c) {
         for (int d = 0; d < 3; ++d) y[3 * c + std::size_t(d)] = mEps[c] * mU[c][d];
     });
