@@ -102,7 +102,7 @@ std::unique_ptr<FluidModel> makeAxialModel(const AxialSettings& settings);
 /// predictor by SUNDIALS ARKStep (IMEX: viscous terms implicit, GMRES matrix-free; advection,
 /// pressure gradient, gravity and the exchanged drag explicit) or by one backward-Euler step
 /// (everything that depends on u implicit, BiCGStab), then a variable-coefficient pressure
-/// equation by SUNDIALS PCG (two-level or multigrid preconditioner). Collocated cells, face
+/// equation by preconditioned conjugate gradients (two-level or multigrid preconditioner). Collocated cells, face
 /// fluxes with a Rhie-Chow correction.
 struct VolumeAveragedSettings {
     double relativeTolerance = 1e-4;

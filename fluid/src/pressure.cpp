@@ -1,12 +1,6 @@
 #include "pressure.hpp"
 
-#include "fast_reductions.hpp"
-
 #include "pellet/engine/parallel.hpp"
-
-#include <nvector/nvector_serial.h>
-#include <sundials/sundials_context.h>
-#include <sunlinsol/sunlinsol_pcg.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,46 +9,9 @@
 
 namespace pellet::fluid {
 
-struct PressureEquation::Sundials {
-    SUNContext ctx = nullptr;
-    SUNLinearSolver pcg = nullptr;
-    N_Vector phi = nullptr, rhs = nullptr;
-};
-
-namespace {
-void check(int flag, const char* what)
-{
-    if (flag < 0)
-        throw std::runtime_error(std::string("pressure equation: SUNDIALS ") + what + " failed (" +
-                                 std::to_string(flag) + ")");
-}
-} // namespace
-
-PressureEquation::PressureEquation(const Grid& grid, Preconditioner preconditioner) : mGrid(grid), mSun(new Sundials)
+PressureEquation::PressureEquation(const Grid& grid, Preconditioner preconditioner) : mGrid(grid)
 {
     if (preconditioner == Preconditioner::Multigrid) mMultigrid = std::make_unique<AggregationMultigrid>(grid);
-    check(SUNContext_Create(nullptr, &mSun->ctx), "context");
-    mSun->phi = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
-    mSun->rhs = N_VNew_Serial(sunindextype(grid.size()), mSun->ctx);
-    useFastReductions(mSun->phi); // before PCG clones its work vectors from it
-    useFastReductions(mSun->rhs);
-    mSun->pcg = SUNLinSol_PCG(mSun->phi, SUN_PREC_LEFT, 2000, mSun->ctx);
-    check(SUNLinSolSetATimes(mSun->pcg, this, [](void* s, N_Vector v, N_Vector z) { return times(s, v, z); }),
-          "PCG ATimes");
-    check(SUNLinSolSetPreconditioner(
-              mSun->pcg, this, nullptr,
-              [](void* s, N_Vector r, N_Vector z, sunrealtype tol, int lr) { return precondition(s, r, z, tol, lr); }),
-          "PCG preconditioner");
-    check(SUNLinSolInitialize(mSun->pcg), "PCG initialize");
-}
-
-PressureEquation::~PressureEquation()
-{
-    SUNLinSolFree(mSun->pcg);
-    N_VDestroy(mSun->phi);
-    N_VDestroy(mSun->rhs);
-    SUNContext_Free(&mSun->ctx);
-    delete mSun;
 }
 
 void PressureEquation::assemble(const std::vector<double>& eps)
@@ -62,21 +19,24 @@ void PressureEquation::assemble(const std::vector<double>& eps)
     const Grid& g = mGrid;
     const std::size_t n = g.size();
     const double h = g.cellSize(), area = h * h;
-    mCoef.assign(n, {0, 0, 0, 0, 0, 0});
-    mOutlet.assign(n, 0.0);
-    mDiag.assign(n, 0.0);
-    for (std::size_t c = 0; c < n; ++c) {
-        for (int f = 0; f < 6; ++f) {
-            const auto nb = g.neighbors(c)[std::size_t(f)];
-            if (nb < 0) continue;
-            mCoef[c][std::size_t(f)] = g.faceFraction(c, f) * area / h * 0.5 * (eps[c] + eps[std::size_t(nb)]);
-            mDiag[c] += mCoef[c][std::size_t(f)];
-        }
-        if (g.layer(c) == g.layers() - 1) {
-            const double section = g.openFraction()[c]; // whole layers: area fraction = volume fraction
-            mDiag[c] += (mOutlet[c] = section * area / (0.5 * h) * eps[c]);
-        }
-    }
+    mCoef.resize(n);
+    mOutlet.resize(n);
+    mDiag.resize(n);
+    forEachIndex(
+        n,
+        [&](std::size_t c) {
+            double diag = 0.0;
+            for (int f = 0; f < 6; ++f) {
+                const auto nb = g.neighbors(c)[std::size_t(f)];
+                const double a = nb < 0 ? 0.0 : g.faceFraction(c, f) * area / h * 0.5 * (eps[c] + eps[std::size_t(nb)]);
+                mCoef[c][std::size_t(f)] = a;
+                diag += a;
+            }
+            // The top layer's cells: whole layers, so the area fraction is the volume fraction.
+            mOutlet[c] = g.layer(c) == g.layers() - 1 ? g.openFraction()[c] * area / (0.5 * h) * eps[c] : 0.0;
+            mDiag[c] = diag + mOutlet[c];
+        },
+        kLightInlineMax);
     if (mMultigrid) {
         mMultigrid->setup(mDiag, mCoef);
         return;
@@ -100,38 +60,25 @@ void PressureEquation::assemble(const std::vector<double>& eps)
     mCoarseX.assign(std::size_t(L), 0.0);
 }
 
-int PressureEquation::times(void* self, void* vv, void* zz)
+double PressureEquation::product(const std::vector<double>& x, std::size_t c) const
 {
-    auto& m = *static_cast<PressureEquation*>(self);
-    const double* x = N_VGetArrayPointer(static_cast<N_Vector>(vv));
-    double* y = N_VGetArrayPointer(static_cast<N_Vector>(zz));
-    forEachIndex(
-        m.mGrid.size(),
-        [&](std::size_t c) {
-            double s = m.mDiag[c] * x[c];
-            for (int f = 0; f < 6; ++f)
-                if (const auto nb = m.mGrid.neighbors(c)[std::size_t(f)]; nb >= 0)
-                    s -= m.mCoef[c][std::size_t(f)] * x[nb];
-            y[c] = s;
-        },
-        kLightInlineMax);
-    return 0;
+    double s = mDiag[c] * x[c];
+    for (int f = 0; f < 6; ++f)
+        if (const auto nb = mGrid.neighbors(c)[std::size_t(f)]; nb >= 0)
+            s -= mCoef[c][std::size_t(f)] * x[std::size_t(nb)];
+    return s;
 }
 
 /// Two-level additive preconditioner z = D^-1 r + R^T A_c^-1 R r (both parts SPD). Jacobi alone
 /// took 352 PCG iterations on the reference bed's 12 320 cells; a line preconditioner along the
 /// axis, tried, saved only 16 %: the slow modes are the layer-uniform ones, which the coarse part
 /// solves exactly.
-int PressureEquation::precondition(void* self, void* rr, void* zz, double, int)
+void PressureEquation::precondition(const std::vector<double>& r, std::vector<double>& z)
 {
-    auto& m = *static_cast<PressureEquation*>(self);
-    const double* r = N_VGetArrayPointer(static_cast<N_Vector>(rr));
-    double* z = N_VGetArrayPointer(static_cast<N_Vector>(zz));
-    if (m.mMultigrid)
-        m.mMultigrid->apply(r, z);
+    if (mMultigrid)
+        mMultigrid->apply(r.data(), z.data());
     else
-        m.twoLevel(r, z);
-    return 0;
+        twoLevel(r.data(), z.data());
 }
 
 void PressureEquation::twoLevel(const double* a, double* b)
@@ -155,21 +102,46 @@ void PressureEquation::twoLevel(const double* a, double* b)
 
 int PressureEquation::solve(const std::vector<double>& b, std::vector<double>& phi, double relativeTolerance)
 {
-    // The SPD form: A phi = -b with A = diag - off-diagonals.
-    double* r = N_VGetArrayPointer(mSun->rhs);
-    double norm = 0.0;
-    for (std::size_t c = 0; c < b.size(); ++c) {
-        r[c] = -b[c];
-        norm += b[c] * b[c];
+    // The SPD form: A phi = -b with A = diag - off-diagonals; from phi = 0, r = -b.
+    const std::size_t n = b.size();
+    for (auto* v : {&mR, &mZ, &mP, &mQ}) v->resize(n);
+    phi.assign(n, 0.0);
+    const double bb = deterministicSum<double>(n, [&](std::size_t c) {
+        mR[c] = -b[c];
+        return b[c] * b[c];
+    });
+    const double goal = relativeTolerance * relativeTolerance * bb;
+    double rr = bb;
+    if (rr <= goal || bb == 0.0) return 0;
+    precondition(mR, mZ);
+    double rz = deterministicSum<double>(n, [&](std::size_t c) {
+        mP[c] = mZ[c];
+        return mR[c] * mZ[c];
+    });
+    constexpr int kMaxIterations = 2000;
+    for (int iteration = 1; iteration <= kMaxIterations; ++iteration) {
+        const double pq = deterministicSum<double>(n, [&](std::size_t c) {
+            mQ[c] = product(mP, c);
+            return mP[c] * mQ[c];
+        });
+        if (!(pq > 0.0) || !std::isfinite(rz))
+            throw std::runtime_error("pressure equation: PCG broke down (p.Ap = " + std::to_string(pq) + ")");
+        const double alpha = rz / pq;
+        rr = deterministicSum<double>(n, [&](std::size_t c) {
+            phi[c] += alpha * mP[c];
+            mR[c] -= alpha * mQ[c];
+            return mR[c] * mR[c];
+        });
+        if (rr <= goal) return iteration;
+        precondition(mR, mZ);
+        const double rzNext = deterministicSum<double>(n, [&](std::size_t c) { return mR[c] * mZ[c]; });
+        const double beta = rzNext / rz;
+        rz = rzNext;
+        forEachIndex(
+            n, [&](std::size_t c) { mP[c] = mZ[c] + beta * mP[c]; }, kLightInlineMax);
     }
-    N_VConst(0.0, mSun->phi);
-    check(SUNLinSolSetup(mSun->pcg, nullptr), "PCG setup");
-    const int flag = SUNLinSolSolve(mSun->pcg, nullptr, mSun->phi, mSun->rhs, relativeTolerance * std::sqrt(norm));
-    if (flag != SUNLS_SUCCESS && flag != SUNLS_RES_REDUCED)
-        throw std::runtime_error("pressure equation: PCG failed (flag " + std::to_string(flag) + ")");
-    const double* x = N_VGetArrayPointer(mSun->phi);
-    phi.assign(x, x + b.size());
-    return int(SUNLinSolNumIters(mSun->pcg));
+    throw std::runtime_error("pressure equation: PCG did not converge in 2000 iterations (residual " +
+                             std::to_string(std::sqrt(rr / bb)) + " of the right-hand side's)");
 }
 
 } // namespace pellet::fluid

@@ -5,7 +5,7 @@
 // Fractional step over one fluid step dt: ARKStep integrates the momentum with p frozen
 // (viscous part implicit), then the projection solves
 //   sum_f (a_f h eps_f) (phi_n - phi_c) = (rho/dt) [sum_f F*_f + V_c (eps' - eps)/dt]
-// with SUNDIALS PCG, corrects the face fluxes exactly and the cell velocities with the cell
+// by preconditioned conjugate gradients, corrects the face fluxes exactly and the cell velocities with the cell
 // gradient, and p += phi. Inlet: uniform superficial velocity; outlet: p = 0; walls: no slip.
 // Model B (model_type = "B"): -(1/rho) grad p + g instead of -(eps/rho) grad p + eps g (the
 // particles then feel the drag and Archimedes' force only), so the projection's coefficients
