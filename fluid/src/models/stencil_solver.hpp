@@ -62,11 +62,16 @@ namespace detail {
 inline double dotOf(double a, double b) { return a * b; }
 inline double dotOf(const Vec3& a, const Vec3& b) { return dot(a, b); }
 
-/// In a tree fixed by the size alone: the same bits on any number of threads.
-template <class T> double dotAll(const std::vector<T>& a, const std::vector<T>& b)
-{
-    return deterministicSum<double>(a.size(), [&](std::size_t c) { return dotOf(a[c], b[c]); });
-}
+/// Two sums taken in one pass, each in the tree deterministicSum builds: the same bits as two
+/// separate sums.
+struct SumPair {
+    double first = 0.0, second = 0.0;
+    SumPair& operator+=(const SumPair& o)
+    {
+        first += o.first, second += o.second;
+        return *this;
+    }
+};
 
 } // namespace detail
 
@@ -79,13 +84,16 @@ template <class T> struct BiCGStabWork {
     std::vector<T> r, rHat, p, v, s, t, y, z;
 };
 
+template <class T> T stencilRow(const StencilMatrix& A, const std::vector<T>& x, std::size_t c)
+{
+    T s = A.diag[c] * x[c];
+    for (std::size_t f = 0; f < 6; ++f) s += A.off[c][f] * x[A.neighbor[c][f]];
+    return s;
+}
+
 template <class T> void applyStencil(const StencilMatrix& A, const std::vector<T>& x, std::vector<T>& y)
 {
-    forCells(x.size(), [&](std::size_t c) {
-        T s = A.diag[c] * x[c];
-        for (std::size_t f = 0; f < 6; ++f) s += A.off[c][f] * x[A.neighbor[c][f]];
-        y[c] = s;
-    });
+    forCells(x.size(), [&](std::size_t c) { y[c] = stencilRow(A, x, c); });
 }
 
 /// Solves A x = b from x (the initial guess) until the residual ||b - A x|| is `tolerance` times
@@ -94,19 +102,26 @@ template <class T> void applyStencil(const StencilMatrix& A, const std::vector<T
 /// would leave an error of tolerance q^n/dt in the balance of the terms that move q, which at a
 /// steady state is far larger than those terms' own error. `who` names the solve in the error
 /// thrown when it breaks down or does not converge in 1000 iterations. Returns the iterations.
+/// Each product with A or the diagonal is fused with the vector updates and the sums that use
+/// it (five passes over the cells an iteration); the sums are in a tree fixed by the size alone
+/// (deterministicSum), so the same bits on any number of threads.
 template <class T>
 int solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T>& x, double tolerance,
                   BiCGStabWork<T>& w, const char* who)
 {
-    using detail::dotAll;
+    using detail::dotOf;
+    using detail::SumPair;
     const std::size_t n = x.size();
     for (auto* v : {&w.r, &w.rHat, &w.s, &w.t, &w.y, &w.z}) v->resize(n); // written before read
     w.p.assign(n, T{}), w.v.assign(n, T{});
-    applyStencil(A, x, w.r);
-    forCells(n, [&](std::size_t c) { w.r[c] = b[c] - w.r[c]; });
-    w.rHat = w.r;
-    const double bNorm = std::sqrt(dotAll(b, b)), scale = bNorm > 0 ? bNorm : 1.0;
-    double residual = std::sqrt(dotAll(w.r, w.r)), rho = 1.0, alpha = 1.0, omega = 1.0;
+    const SumPair start = deterministicSum<SumPair>(n, [&](std::size_t c) {
+        w.r[c] = b[c] - stencilRow(A, x, c);
+        w.rHat[c] = w.r[c];
+        return SumPair{dotOf(b[c], b[c]), dotOf(w.r[c], w.r[c])};
+    });
+    const double bNorm = std::sqrt(start.first), scale = bNorm > 0 ? bNorm : 1.0;
+    double residual = std::sqrt(start.second), rho = 1.0, alpha = 1.0, omega = 1.0;
+    double rhoNext = start.second; // rHat . r, with rHat = r
     const double goal = std::max(tolerance * residual, 1e-14 * scale);
     auto fail = [&](const std::string& why) { throw std::runtime_error(std::string(who) + ": BiCGStab " + why); };
     int iterations = 0;
@@ -114,7 +129,6 @@ int solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T
     while (residual > goal) {
         if (iterations == kMaxIterations)
             fail("did not converge in 1000 iterations (residual " + std::to_string(residual / scale) + ")");
-        const double rhoNext = dotAll(w.rHat, w.r);
         if (rhoNext == 0.0 || !std::isfinite(rhoNext)) fail("broke down");
         const double beta = (rhoNext / rho) * (alpha / omega);
         rho = rhoNext;
@@ -122,25 +136,34 @@ int solveBiCGStab(const StencilMatrix& A, const std::vector<T>& b, std::vector<T
             w.p[c] = w.r[c] + beta * (w.p[c] - omega * w.v[c]);
             w.y[c] = (1.0 / A.diag[c]) * w.p[c];
         });
-        applyStencil(A, w.y, w.v);
-        alpha = rho / dotAll(w.rHat, w.v);
-        forCells(n, [&](std::size_t c) { w.s[c] = w.r[c] - alpha * w.v[c]; });
+        alpha = rho / deterministicSum<double>(n, [&](std::size_t c) {
+                    w.v[c] = stencilRow(A, w.y, c);
+                    return dotOf(w.rHat[c], w.v[c]);
+                });
+        const double ss = deterministicSum<double>(n, [&](std::size_t c) {
+            w.s[c] = w.r[c] - alpha * w.v[c];
+            w.z[c] = (1.0 / A.diag[c]) * w.s[c];
+            return dotOf(w.s[c], w.s[c]);
+        });
         ++iterations;
-        if (std::sqrt(dotAll(w.s, w.s)) <= goal) {
+        if (std::sqrt(ss) <= goal) {
             forCells(n, [&](std::size_t c) { x[c] += alpha * w.y[c]; });
-            residual = std::sqrt(dotAll(w.s, w.s));
+            residual = std::sqrt(ss);
             break;
         }
-        forCells(n, [&](std::size_t c) { w.z[c] = (1.0 / A.diag[c]) * w.s[c]; });
-        applyStencil(A, w.z, w.t);
-        const double tt = dotAll(w.t, w.t);
-        omega = tt > 0.0 ? dotAll(w.t, w.s) / tt : 0.0;
+        const SumPair tt = deterministicSum<SumPair>(n, [&](std::size_t c) {
+            w.t[c] = stencilRow(A, w.z, c);
+            return SumPair{dotOf(w.t[c], w.t[c]), dotOf(w.t[c], w.s[c])};
+        });
+        omega = tt.first > 0.0 ? tt.second / tt.first : 0.0;
         if (omega == 0.0) fail("stagnated");
-        forCells(n, [&](std::size_t c) {
+        const SumPair rr = deterministicSum<SumPair>(n, [&](std::size_t c) {
             x[c] += alpha * w.y[c] + omega * w.z[c];
             w.r[c] = w.s[c] - omega * w.t[c];
+            return SumPair{dotOf(w.r[c], w.r[c]), dotOf(w.rHat[c], w.r[c])};
         });
-        residual = std::sqrt(dotAll(w.r, w.r));
+        residual = std::sqrt(rr.first);
+        rhoNext = rr.second;
     }
     return iterations;
 }
