@@ -4,10 +4,11 @@
 with pellet; per run the mean of max(z + r) over t >= 3.8 s (the end of the ramp plus 2 s), its
 standard deviation, dp A / W', the regime and the wall seconds, as a Markdown table.
 
-Usage: /usr/bin/python3 analysis/study/cfdem_scan.py [--quick] [--jobs K] [--first N] OUTDIR > table.md
+Usage: /usr/bin/python3 analysis/study/cfdem_scan.py [--quick] [--jobs K] [--first N | --pick I,J,...] OUTDIR > table.md
   --quick: a 12 s hold instead of 60 s
   --jobs K: K runs at once (default 1)
   --first N: only the first N variants
+  --pick I,J,...: only these variants (indices into the list below, from 0)
 Runs from the repository's root with build/release/scenarios/pellet built (or the executable
 named by the environment variable PELLET). A run whose output is already in OUTDIR is not run
 again, so an interrupted scan resumes.
@@ -36,6 +37,8 @@ VARIANTS = [
     ("porosity 5, drag every DEM step", {"cfdem_porosity": "5", "force_update": '"every_step"'}),
     ("porosity 5, d eps/dt in continuity", {"cfdem_porosity": "5", "void_fraction_rate": "true"}),
     ("porosity 5, coupling interval 200", {"cfdem_porosity": "5", "coupling_interval": "200"}),
+    ("porosity 5, coupling interval 50", {"cfdem_porosity": "5", "coupling_interval": "50"}),
+    ("porosity 5, coupling interval 25", {"cfdem_porosity": "5", "coupling_interval": "25"}),
     ("porosity 5, seed 2", {"cfdem_porosity": "5", "seed": "2"}),
     ("porosity 5, model B", {"cfdem_porosity": "5", "model_type": '"B"'}),
     ("porosity 1, model B", {"model_type": '"B"'}),
@@ -91,9 +94,9 @@ def support(analysis):
     return sum(series) / len(series) if series else float("nan")
 
 
-def main(outdir, quick, jobs, first):
+def main(outdir, quick, jobs, picked):
     os.makedirs(outdir, exist_ok=True)
-    variants = VARIANTS[:first]
+    variants = [VARIANTS[k] for k in picked]
     with open(SCENE) as f:
         base = f.read()
     hold = 12.0 if quick else None
@@ -117,14 +120,19 @@ def main(outdir, quick, jobs, first):
 if __name__ == "__main__":
     args = sys.argv[1:]
     quick = "--quick" in args
-    jobs, first = 1, len(VARIANTS)
-    for flag in ("--jobs", "--first"):
+    jobs, picked = 1, list(range(len(VARIANTS)))
+    for flag in ("--jobs", "--first", "--pick"):
         if flag in args:
             k = args.index(flag)
-            value = int(args[k + 1])
+            value = args[k + 1]
             del args[k:k + 2]
-            jobs, first = (value, first) if flag == "--jobs" else (jobs, value)
+            if flag == "--jobs":
+                jobs = int(value)
+            elif flag == "--first":
+                picked = list(range(int(value)))
+            else:
+                picked = [int(v) for v in value.split(",")]
     args = [a for a in args if a != "--quick"]
-    if len(args) != 1:
+    if len(args) != 1 or any(not 0 <= k < len(VARIANTS) for k in picked):
         sys.exit(__doc__)
-    main(args[0], quick, jobs, first)
+    main(args[0], quick, jobs, picked)

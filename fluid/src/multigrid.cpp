@@ -101,30 +101,41 @@ void AggregationMultigrid::coarsen(const Level& fine, const std::vector<std::arr
 void AggregationMultigrid::setup(const std::vector<double>& diag, const std::vector<std::array<double, 6>>& coupling)
 {
     Level& fine = mLevels.front();
-    for (std::size_t c = 0; c < fine.size(); ++c) {
-        fine.diag[c] = diag[c];
-        for (std::size_t f = 0; f < 6; ++f)
-            fine.coupling[c][f] = fine.neighbor[c][f] == std::int32_t(c) ? 0.0 : coupling[c][f];
-    }
+    forEachIndex(
+        fine.size(),
+        [&](std::size_t c) {
+            fine.diag[c] = diag[c];
+            for (std::size_t f = 0; f < 6; ++f)
+                fine.coupling[c][f] = fine.neighbor[c][f] == std::int32_t(c) ? 0.0 : coupling[c][f];
+        },
+        kLightInlineMax);
     for (std::size_t l = 0; l + 1 < mLevels.size(); ++l) {
         const Level& F = mLevels[l];
         Level& C = mLevels[l + 1];
-        std::fill(C.diag.begin(), C.diag.end(), 0.0);
-        std::fill(C.coupling.begin(), C.coupling.end(), std::array<double, 6>{});
-        for (std::size_t c = 0; c < F.size(); ++c) {
-            const auto P = std::size_t(F.parent[c]);
-            C.diag[P] += F.diag[c];
-            for (std::size_t f = 0; f < 6; ++f) {
-                const auto Q = std::size_t(F.parent[std::size_t(F.neighbor[c][f])]);
-                if (Q == P)
-                    C.diag[P] -= F.coupling[c][f]; // a coupling within the block (0 for "no neighbour")
-                else
-                    C.coupling[P][f] += F.coupling[c][f];
-            }
-        }
+        // Each coarse cell sums its own children, in ascending order: parallel over the coarse
+        // cells, and the same sums as a pass over the fine cells in order.
+        forEachIndex(
+            C.size(),
+            [&](std::size_t P) {
+                double d = 0.0;
+                std::array<double, 6> a{};
+                for (auto k = C.childStart[P]; k < C.childStart[P + 1]; ++k) {
+                    const std::size_t c = C.children[k];
+                    d += F.diag[c];
+                    for (std::size_t f = 0; f < 6; ++f) {
+                        if (std::size_t(F.parent[std::size_t(F.neighbor[c][f])]) == P)
+                            d -= F.coupling[c][f]; // a coupling within the block (0 for "no neighbour")
+                        else
+                            a[f] += F.coupling[c][f];
+                    }
+                }
+                C.diag[P] = d, C.coupling[P] = a;
+            },
+            kLightInlineMax);
     }
     for (auto& L : mLevels)
-        for (std::size_t c = 0; c < L.size(); ++c) L.inverseDiag[c] = 1.0 / L.diag[c];
+        forEachIndex(
+            L.size(), [&](std::size_t c) { L.inverseDiag[c] = 1.0 / L.diag[c]; }, kLightInlineMax);
     factorCoarsest();
 }
 
