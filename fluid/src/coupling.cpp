@@ -75,7 +75,7 @@ void FluidCoupling::setup(World& w, bool restarting)
     }
     // On one core the overlapped step runs in turn: the same results, no thread.
     if (mSettings.overlap && tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1)
-        mWorker.emplace();
+        mRunner.emplace();
     declareProbes(w.probes);
     publish(w.probes, report);
 }
@@ -167,8 +167,8 @@ void FluidCoupling::afterStep(StepView& w)
     mLastFluidStep = w.step;
     if (mStepPending) installFluidStep(w); // overlap: the step solved over the last interval
     captureFluidStep(w, interval);
-    if (mWorker)
-        mWorker->start([this] { solveFluidStep(); });
+    if (mRunner)
+        mRunner->start([this] { solveFluidStep(); });
     else
         solveFluidStep();
     mStepPending = true;

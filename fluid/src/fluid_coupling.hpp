@@ -4,12 +4,12 @@
 // coupling_step.cpp the fluid step (capture, exchange, map, advance, install), coupling_state.cpp
 // what it reports and saves (timings, fields, probes, the restart state).
 #include "coupling.hpp"
+#include "fluid_step_runner.hpp"
 #include "interpolate.hpp"
 #include "pellet/engine/world.hpp"
 #include "pellet/fluid/drag.hpp"
 #include "pellet/fluid/view.hpp"
 #include "stopwatch.hpp"
-#include "worker.hpp"
 
 #include <algorithm>
 #include <array>
@@ -160,10 +160,10 @@ private:
     /// The newest solved step's report and clipped cells (saved for a restart).
     const SampledStep& newestSolved() const { return mStepPending ? mSolved : mSampled; }
 
-    /// Waits for a fluid step running on the worker.
+    /// Waits for a fluid step running beside the DEM.
     void settle() const
     {
-        if (mWorker) mWorker->wait();
+        if (mRunner) mRunner->wait();
     }
 
     void reportTimings(Probes& probes) const;
@@ -234,8 +234,8 @@ private:
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, turbulence = 0;
         std::uint64_t predictorEvaluations = 0, pressureIterations = 0;
-    } mCosts;                              ///< wall seconds of the phases and their work counts
-    mutable std::optional<Worker> mWorker; ///< last: its thread stops before the state it uses goes
+    } mCosts;                                       ///< wall seconds of the phases and their work counts
+    mutable std::optional<FluidStepRunner> mRunner; ///< last: its step ends before the state it uses goes
 };
 
 } // namespace pellet::fluid
