@@ -30,10 +30,46 @@ ParamSpec forcesParam()
     return p;
 }
 
+/// Each built-in law's constants as [fluid] keys, "<law>_<constant>" (dimensionless).
+std::vector<ParamSpec> dragConstantParams()
+{
+    std::vector<ParamSpec> out;
+    for (const DragLaw& law : builtinDragLaws())
+        for (const DragConstant& c : law.constants)
+            out.push_back(
+                realParam(law.key(c), "-", "drag = \"" + law.name + "\": " + c.doc, c.fallback, c.min, c.max));
+    return out;
+}
+
+/// The scene's law with the values of its constants; a constant of another law is an error.
+DragLaw chosenDragLaw(const Params& p, const BuildContext& ctx)
+{
+    const bool library = !p.string("drag_library").empty();
+    const std::string chosen = library ? "drag_library" : p.string("drag");
+    for (const DragLaw& other : builtinDragLaws())
+        for (const DragConstant& c : other.constants)
+            if (p.given(other.key(c)) && (library || other.name != chosen))
+                throw ParamError(other.key(c), "sets a constant of drag = \"" + other.name +
+                                                   "\", but this scene's law is " +
+                                                   (library ? "a drag_library's" : "\"" + chosen + "\""));
+    if (library) {
+        std::filesystem::path lib = p.string("drag_library");
+        if (lib.is_relative()) lib = ctx.sceneDir / lib;
+        try {
+            return loadDragLibrary(lib);
+        } catch (const std::runtime_error& e) {
+            throw ParamError("drag_library", e.what());
+        }
+    }
+    DragLaw law = *findDragLaw(chosen);
+    for (std::size_t k = 0; k < law.constants.size(); ++k) law.values[k] = p.real(law.key(law.constants[k]));
+    return law;
+}
+
 std::vector<ParamSpec> couplingParams()
 {
     std::vector<std::string> laws = dragLawNames();
-    return {
+    std::vector<ParamSpec> specs{
         realParam("density", "kg/m^3", "fluid density", 1000.0, 0.0, 1e5, true),
         realParam("viscosity", "Pa s", "fluid dynamic viscosity", 1e-3, 0.0, 1e3, true),
         optional(vectorParam("gravity", "m/s^2",
@@ -117,6 +153,8 @@ std::vector<ParamSpec> couplingParams()
                   1.0, 0.01, 100.0, true),
         realParam("added_mass_coefficient", "-", "C_a of the added mass C_a rho_f V_p", 0.5, 0.0, 10.0),
     };
+    for (ParamSpec& c : dragConstantParams()) specs.push_back(std::move(c));
+    return specs;
 }
 
 std::vector<ParamSpec> volumeAveragedParams()
@@ -257,19 +295,7 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
     if (p.string("model_type") != "A") fluid.formulation = FluidProperties::Formulation::B;
     s.bfull = p.string("model_type") == "Bfull";
 
-    DragLaw law;
-    if (!p.string("drag_library").empty()) {
-        std::filesystem::path lib = p.string("drag_library");
-        if (lib.is_relative()) lib = ctx.sceneDir / lib;
-        try {
-            law = loadDragLibrary(lib);
-        } catch (const std::runtime_error& e) {
-            throw ParamError("drag_library", e.what());
-        }
-    } else {
-        law = *findDragLaw(p.string("drag"));
-    }
-    return makeFluidCoupling(std::move(s), fluid, std::move(law), std::move(model));
+    return makeFluidCoupling(std::move(s), fluid, chosenDragLaw(p, ctx), std::move(model));
 }
 } // namespace
 

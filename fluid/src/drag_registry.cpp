@@ -21,12 +21,30 @@ namespace pellet::fluid {
 
 namespace {
 
-template <class Law> void evaluateBatch(const pellet_drag_batch* b)
+/// A law with constants declares them (Law::constants) and takes their values.
+template <class Law>
+concept HasConstants = requires
 {
-    for (std::size_t k = 0; k < b->n; ++k) b->fhat[k] = Law::fhat(b->void_fraction[k], b->reynolds[k]);
+    Law::constants;
+};
+
+template <class Law> void evaluateBatch(const pellet_drag_batch* b, const double* values)
+{
+    for (std::size_t k = 0; k < b->n; ++k) {
+        if constexpr (HasConstants<Law>)
+            b->fhat[k] = Law::fhat(b->void_fraction[k], b->reynolds[k], values);
+        else
+            b->fhat[k] = Law::fhat(b->void_fraction[k], b->reynolds[k]);
+    }
 }
 
-template <class Law> DragLaw builtin() { return {Law::name, Law::doc, &evaluateBatch<Law>, nullptr}; }
+template <class Law> DragLaw builtin()
+{
+    DragLaw law{Law::name, Law::doc, {}, {}, &evaluateBatch<Law>, nullptr};
+    if constexpr (HasConstants<Law>)
+        for (const DragConstant& c : Law::constants) law.constants.push_back(c), law.values.push_back(c.fallback);
+    return law;
+}
 
 } // namespace
 
@@ -80,7 +98,12 @@ DragLaw loadDragLibrary(const std::filesystem::path& file)
                                  "; rebuild the library against this pellet");
     const char* name = reinterpret_cast<pellet_drag_name_fn>(symbol(PELLET_DRAG_SYMBOL_NAME))();
     auto evaluate = reinterpret_cast<pellet_drag_evaluate_fn>(symbol(PELLET_DRAG_SYMBOL_EVALUATE));
-    return {name ? name : file.stem().string(), "user library " + file.filename().string(), evaluate, lib};
+    return {name ? name : file.stem().string(),
+            "user library " + file.filename().string(),
+            {},
+            {},
+            [evaluate](const pellet_drag_batch* b, const double*) { evaluate(b); },
+            lib};
 }
 
 double evaluateFhat(const DragLaw& law, double eps, double re, double diameter, double fluidDensity,

@@ -8,6 +8,7 @@
 #include "session.hpp"
 #include "sweep.hpp"
 #include "sweep_plan.hpp"
+#include "table_check.hpp"
 
 #include "pellet/analysis/output_file.hpp"
 #include "pellet/fluid/drag.hpp"
@@ -235,11 +236,15 @@ void printInfo(bool markdown, bool sweepKeys)
                      "| `drag` | validity and source |\n|---|---|\n";
     else
         std::cout << "\ndrag laws ([fluid] drag = ...; or a user's library, drag_library = ...):\n";
-    for (const auto& law : fluid::builtinDragLaws())
+    for (const auto& law : fluid::builtinDragLaws()) {
+        std::string constants; // the [fluid] keys that set the law's constants, with their values
+        for (const auto& c : law.constants)
+            constants += (constants.empty() ? "; constants: " : ", ") + law.key(c) + " = " + exactText(c.fallback);
         if (markdown)
-            std::cout << "| `" << law.name << "` | " << law.doc << " |\n";
+            std::cout << "| `" << law.name << "` | " << law.doc << constants << " |\n";
         else
-            std::cout << "  " << std::left << std::setw(18) << law.name << law.doc << "\n";
+            std::cout << "  " << std::left << std::setw(18) << law.name << law.doc << constants << "\n";
+    }
 }
 
 void onSignal(int) { stopRequested() = true; }

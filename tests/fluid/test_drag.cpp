@@ -64,6 +64,29 @@ TEST(DragLaws, EveryBuiltinLawMatchesTheGoldenTable)
     }
 }
 
+TEST(DragLaws, AConstantSetByTheSceneChangesTheLawAsItsFormulaSays)
+{
+    // Each law's constants start at its published values (the golden table checks those); the
+    // values here are checked against the formula's own structure, at eps = 1 where the
+    // constant drops out.
+    DragLaw rz = *findDragLaw("richardson_zaki");
+    ASSERT_EQ(rz.values, std::vector<double>{2.39});
+    rz.values = {3.0}; // Fhat = eps^(1 - n) g(Re eps^-n)
+    EXPECT_NEAR(evaluateFhat(rz, 0.6, 50), std::pow(0.6, -2.0) * evaluateFhat(rz, 1.0, 50 * std::pow(0.6, -3.0)),
+                1e-12 * evaluateFhat(rz, 0.6, 50));
+    DragLaw wy = *findDragLaw("wen_yu");
+    wy.values = {2.0};
+    EXPECT_NEAR(evaluateFhat(wy, 0.7, 10), evaluateFhat(wy, 1.0, 10) / 0.49, 1e-12);
+    DragLaw df = *findDragLaw("di_felice");
+    df.values = {3.2, 0.0}; // no dip: chi = chi_max at every Re
+    for (const double re : {1.0, 31.6, 1000.0})
+        EXPECT_NEAR(evaluateFhat(df, 0.5, re) / evaluateFhat(df, 1.0, re), std::pow(0.5, -3.2), 1e-12) << re;
+    DragLaw g = *findDragLaw("gidaspow");
+    g.values = {0.6};
+    EXPECT_DOUBLE_EQ(evaluateFhat(g, 0.7, 50), evaluateFhat(*findDragLaw("wen_yu"), 0.7, 50));
+    EXPECT_DOUBLE_EQ(evaluateFhat(g, 0.55, 50), evaluateFhat(*findDragLaw("ergun"), 0.55, 50));
+}
+
 TEST(DragLaws, SelectedGridValuesOfTheReference)
 {
     // values of the reference table's full grids (four significant digits; drag_golden.py

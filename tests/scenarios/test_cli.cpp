@@ -94,6 +94,21 @@ TEST(Cli, CheckRefusesWhatTheFluidsSetUpWouldRefuse)
     EXPECT_NE(r.out.find("at most d/2"), std::string::npos) << r.out;
 }
 
+TEST(Cli, ADragConstantIsCheckedAndBelongsToTheScenesLaw)
+{
+    // The main job's law is Richardson-Zaki: its exponent may be set within its range; Wen-Yu's
+    // exponent is another law's constant.
+    const auto scene = (pellet::test::sourceDir() / "scenarios/study/validation.toml").string();
+    EXPECT_EQ(shell("check " + scene + " --set fluid.richardson_zaki_exponent=2.6").code, 0);
+    const Result other = shell("check " + scene + " --set fluid.wen_yu_exponent=3");
+    EXPECT_EQ(other.code, 2) << other.out;
+    EXPECT_NE(other.out.find("key 'wen_yu_exponent'"), std::string::npos) << other.out;
+    EXPECT_NE(other.out.find("this scene's law is \"richardson_zaki\""), std::string::npos) << other.out;
+    const Result range = shell("check " + scene + " --set fluid.richardson_zaki_exponent=7");
+    EXPECT_EQ(range.code, 2) << range.out;
+    EXPECT_NE(range.out.find("allowed: [1, 6]"), std::string::npos) << range.out;
+}
+
 TEST(Cli, TomlReferenceIsCurrent)
 {
     const Result r = shell("info --markdown");

@@ -1,6 +1,9 @@
 #pragma once
 // Shared pieces of the built-in drag laws (docs/fluid.md, "Drag laws": each law's equations
 // and its primary source).
+#include "pellet/fluid/drag.hpp"
+
+#include <array>
 #include <cmath>
 
 namespace pellet::fluid::drag {

@@ -1,24 +1,40 @@
 #pragma once
 /// @file drag.hpp
 /// Drag laws: pure functions Fhat(eps, Re) evaluated in batches over particle spans and
-/// registered by name. Built-in laws live one per file in fluid/src/drag/; a user's law is a
-/// shared library with the C interface of drag_abi.h, loaded by loadDragLibrary().
+/// registered by name. Built-in laws live one per file in fluid/src/drag/, each with the
+/// constants a scene may set ([fluid] LAW_CONSTANT, e.g. richardson_zaki_exponent); a user's law
+/// is a shared library with the C interface of drag_abi.h, loaded by loadDragLibrary().
 
 #include "pellet/fluid/drag_abi.h"
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
 namespace pellet::fluid {
 
-/// A drag law as the coupling sees it: a name, its validity and source, a batch function.
+/// A dimensionless constant of a drag law that a scene may set, with its published value.
+struct DragConstant {
+    const char* name;
+    const char* doc;
+    double fallback, min, max; ///< the law's own value and the allowed range
+};
+
+/// A drag law as the coupling sees it: a name, its validity and source, its constants and their
+/// values, a batch function.
 struct DragLaw {
     std::string name;
     std::string doc; ///< formula source and validity range, one line
-    pellet_drag_evaluate_fn evaluate = nullptr;
+    std::vector<DragConstant> constants;
+    std::vector<double> values; ///< one per constant, what evaluate() uses (their fallbacks at first)
+    std::function<void(const pellet_drag_batch*, const double* values)> evaluateWith;
     std::shared_ptr<void> library; ///< keeps a loaded shared library open while the law lives
+
+    void evaluate(const pellet_drag_batch* batch) const { evaluateWith(batch, values.data()); }
+    /// The [fluid] key that sets a constant: "<law>_<constant>".
+    std::string key(const DragConstant& c) const { return name + "_" + c.name; }
 };
 
 /// The built-in laws, sorted by name.
