@@ -129,69 +129,77 @@ std::optional<PointFields> FluidCoupling::pointFields() const
 
 namespace {
 
-constexpr const char* kPhases[] = {"deposit", "filter", "exchange", "model", "predictor", "pressure", "interpolation"};
+constexpr const char* kPhases[] = {"deposit",   "filter",   "exchange",   "model",
+                                   "predictor", "pressure", "turbulence", "interpolation"};
+
+double zSum(const std::vector<Vec3>& forces)
+{
+    double sum = 0.0;
+    for (const auto& f : forces) sum += f.z;
+    return sum;
+}
 
 } // namespace
 
+const std::vector<FluidCoupling::ProbeRow>& FluidCoupling::probeRows()
+{
+    using C = const FluidCoupling&;
+    using R = const ModelReport&;
+    static const std::vector<ProbeRow> rows{
+        {"pressure_drop", "Pa", "inlet to outlet, without the hydrostatic part", [](C, R r) { return r.pressureDrop; }},
+        {"superficial_velocity", "m/s", "the inlet's, with its ramp", [](C, R r) { return r.superficialVelocity; }},
+        {"min_void_fraction", "-", "the smallest cell void fraction of the last map, before clipping",
+         [](C c, R) { return c.mVoids->minimum(); }},
+        {"clipped_cells", "-", "cells clipped at min_void_fraction at the last fluid step",
+         [](C c, R) { return double(c.mVoids->clippedCells()); }},
+        {"dropped_volume", "m^3", "particle volume the clipping took out at the last map",
+         [](C c, R) { return c.mVoids->droppedVolume(); }},
+        {"drag_on_particles_z", "N", "the particles' mean drag over the interval, summed, z",
+         [](C c, R) { return zSum(c.mMeanDrag); }},
+        {"drag_from_cells_z", "N", "the drag the cells took, summed, z (equal to drag_on_particles_z)",
+         [](C c, R) { return zSum(c.mExchangedDrag); }},
+        {"cells", "-", "active fluid cells", [](C c, R) { return double(c.mGrid->size()); }},
+        {"continuity_residual", "-", "the largest cell's net outflow after projection, over the inflow",
+         [](C, R r) { return r.continuityResidual; }},
+        {"pressure_iterations", "-", "the last pressure solve's iterations",
+         [](C, R r) { return double(r.iterations); }},
+        {"predictor_steps", "-", "the momentum predictor's sub-steps in the last fluid step",
+         [](C, R r) { return double(r.predictorSteps); }},
+        {"predictor_evaluations", "-", "its right-hand-side evaluations",
+         [](C, R r) { return double(r.predictorEvaluations); }},
+        {"predictor_linear_iterations", "-", "its implicit solves' iterations",
+         [](C, R r) { return double(r.predictorLinearIterations); }},
+        {"seconds_predictor_step", "s", "wall time of the last predictor", [](C, R r) { return r.predictorSeconds; }},
+        {"seconds_pressure_step", "s", "wall time of the last pressure solve",
+         [](C, R r) { return r.pressureSeconds; }},
+    };
+    return rows;
+}
+
 void FluidCoupling::declareProbes(Probes& p)
 {
-    auto probe = [&](const char* name, const char* unit, const char* doc) {
-        return p.declare({std::string("fluid/") + name, unit, doc});
-    };
-    ProbeHandles& h = mProbes;
-    h.pressureDrop = probe("pressure_drop", "Pa", "inlet to outlet, without the hydrostatic part");
-    h.superficialVelocity = probe("superficial_velocity", "m/s", "the inlet's, with its ramp");
-    h.minVoidFraction =
-        probe("min_void_fraction", "-", "the smallest cell void fraction of the last map, before clipping");
-    h.clippedCells = probe("clipped_cells", "-", "cells clipped at min_void_fraction at the last fluid step");
-    h.droppedVolume = probe("dropped_volume", "m^3", "particle volume the clipping took out at the last map");
-    h.dragOnParticlesZ = probe("drag_on_particles_z", "N", "the particles' mean drag over the interval, summed, z");
-    h.dragFromCellsZ =
-        probe("drag_from_cells_z", "N", "the drag the cells took, summed, z (equal to drag_on_particles_z)");
-    h.cells = probe("cells", "-", "active fluid cells");
-    h.continuityResidual =
-        probe("continuity_residual", "-", "the largest cell's net outflow after projection, over the inflow");
-    h.pressureIterations = probe("pressure_iterations", "-", "the last pressure solve's iterations");
-    h.predictorSteps = probe("predictor_steps", "-", "the momentum predictor's sub-steps in the last fluid step");
-    h.predictorEvaluations = probe("predictor_evaluations", "-", "its right-hand-side evaluations");
-    h.predictorLinearIterations = probe("predictor_linear_iterations", "-", "its implicit solves' iterations");
-    h.predictorStepSeconds = probe("seconds_predictor_step", "s", "wall time of the last predictor");
-    h.pressureStepSeconds = probe("seconds_pressure_step", "s", "wall time of the last pressure solve");
-    for (std::size_t k = 0; k < h.phaseSeconds.size(); ++k)
-        h.phaseSeconds[k] = p.declare({std::string("fluid/seconds_") + kPhases[k], "s",
-                                       std::string("wall time of the phase ") + kPhases[k] + " since the start"});
+    mProbes.clear();
+    for (const ProbeRow& row : probeRows())
+        mProbes.push_back(p.declare({std::string("fluid/") + row.name, row.unit, row.doc}));
+    for (std::size_t k = 0; k < mPhaseSeconds.size(); ++k)
+        mPhaseSeconds[k] = p.declare({std::string("fluid/seconds_") + kPhases[k], "s",
+                                      std::string("wall time of the phase ") + kPhases[k] + " since the start"});
 }
 
 void FluidCoupling::reportTimings(Probes& probes) const
 {
     if (mFluidSteps == 0) return;
     const FluidTimings t = timings();
-    const double seconds[] = {t.deposit, t.filter, t.exchange, t.model, t.predictor, t.pressure, t.interpolation};
+    const double seconds[] = {t.deposit,   t.filter,   t.exchange,   t.model,
+                              t.predictor, t.pressure, t.turbulence, t.interpolation};
     static_assert(std::size(seconds) == std::size(kPhases));
-    for (std::size_t k = 0; k < std::size(seconds); ++k) probes.set(mProbes.phaseSeconds[k], seconds[k]);
+    for (std::size_t k = 0; k < std::size(seconds); ++k) probes.set(mPhaseSeconds[k], seconds[k]);
 }
 
 void FluidCoupling::publish(Probes& p, const ModelReport& r) const
 {
-    double dragParticles = 0.0, dragCells = 0.0;
-    for (const auto& f : mMeanDrag) dragParticles += f.z;
-    for (const auto& f : mExchangedDrag) dragCells += f.z;
-    const ProbeHandles& h = mProbes;
-    p.set(h.pressureDrop, r.pressureDrop);
-    p.set(h.superficialVelocity, r.superficialVelocity);
-    p.set(h.minVoidFraction, mVoids->minimum());
-    p.set(h.clippedCells, double(mVoids->clippedCells()));
-    p.set(h.droppedVolume, mVoids->droppedVolume());
-    p.set(h.dragOnParticlesZ, dragParticles);
-    p.set(h.dragFromCellsZ, dragCells);
-    p.set(h.cells, double(mGrid->size()));
-    p.set(h.continuityResidual, r.continuityResidual);
-    p.set(h.pressureIterations, double(r.iterations));
-    p.set(h.predictorSteps, double(r.predictorSteps));
-    p.set(h.predictorEvaluations, double(r.predictorEvaluations));
-    p.set(h.predictorLinearIterations, double(r.predictorLinearIterations));
-    p.set(h.predictorStepSeconds, r.predictorSeconds);
-    p.set(h.pressureStepSeconds, r.pressureSeconds);
+    const auto& rows = probeRows();
+    for (std::size_t k = 0; k < rows.size(); ++k) p.set(mProbes[k], rows[k].value(*this, r));
 }
 
 void FluidCoupling::usePeriodicBox(const Periodic& periodic)

@@ -193,16 +193,19 @@ private:
     }
 
     /// The probes the coupling publishes, declared once at set-up (coupling_state.cpp).
-    struct ProbeHandles {
-        Probes::Handle pressureDrop, superficialVelocity, minVoidFraction, clippedCells, droppedVolume;
-        Probes::Handle dragOnParticlesZ, dragFromCellsZ, cells, continuityResidual, pressureIterations;
-        Probes::Handle predictorSteps, predictorEvaluations, predictorLinearIterations, predictorStepSeconds,
-            pressureStepSeconds;
-        std::array<Probes::Handle, 7> phaseSeconds; ///< in the order of FluidTimings' phases
+    /// A probe the plugin publishes after each fluid step: its name under fluid/, unit, meaning
+    /// and value (one table, so that a probe is declared and set in one place).
+    struct ProbeRow {
+        const char* name;
+        const char* unit;
+        const char* doc;
+        double (*value)(const FluidCoupling&, const ModelReport&);
     };
+    static const std::vector<ProbeRow>& probeRows();
     void declareProbes(Probes& probes);
     void publish(Probes& probes, const ModelReport& r) const;
-    ProbeHandles mProbes;
+    std::vector<Probes::Handle> mProbes;         ///< one per probeRows() row
+    std::array<Probes::Handle, 8> mPhaseSeconds; ///< in the order of kPhases (coupling_state.cpp)
 
     CouplingSettings mSettings;
     FluidProperties mFluid;
