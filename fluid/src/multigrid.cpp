@@ -54,7 +54,7 @@ AggregationMultigrid::AggregationMultigrid(const Grid& grid)
         const std::size_t m = L.neighbor.size();
         L.coupling.assign(m, {});
         L.diag.assign(m, 0.0), L.inverseDiag.assign(m, 0.0);
-        L.r.assign(m, 0.0), L.z.assign(m, 0.0), L.residual.assign(m, 0.0);
+        L.r.assign(m, 0.0), L.z.assign(m, 0.0);
     }
 }
 
@@ -217,20 +217,18 @@ void AggregationMultigrid::cycle(std::size_t l)
     std::fill(L.z.begin(), L.z.end(), 0.0);
     sweep(L, true);
     Level& C = mLevels[l + 1];
-    forEachIndex(
-        L.size(),
-        [&](std::size_t c) {
-            double s = L.r[c] - L.diag[c] * L.z[c];
-            for (std::size_t f = 0; f < 6; ++f) s += L.coupling[c][f] * L.z[std::size_t(L.neighbor[c][f])];
-            L.residual[c] = s;
-        },
-        kLightInlineMax);
+    // The residual restricted: each coarse cell sums its children's residuals, computed there.
     forEachIndex(
         C.size(),
         [&](std::size_t p) {
-            double s = 0.0;
-            for (auto k = C.childStart[p]; k < C.childStart[p + 1]; ++k) s += L.residual[C.children[k]];
-            C.r[p] = s;
+            double sum = 0.0;
+            for (auto k = C.childStart[p]; k < C.childStart[p + 1]; ++k) {
+                const std::size_t c = C.children[k];
+                double s = L.r[c] - L.diag[c] * L.z[c];
+                for (std::size_t f = 0; f < 6; ++f) s += L.coupling[c][f] * L.z[std::size_t(L.neighbor[c][f])];
+                sum += s;
+            }
+            C.r[p] = sum;
         },
         kLightInlineMax);
     cycle(l + 1);

@@ -41,7 +41,7 @@ private:
         std::vector<std::int32_t> parent;                 ///< the coarser level's cell (not on the coarsest)
         std::vector<std::uint32_t> childStart, children;  ///< the finer level's cells of each (CSR)
         std::array<std::vector<std::uint32_t>, 2> colour; ///< red and black cells; empty: lexicographic
-        std::vector<double> r, z, residual;
+        std::vector<double> r, z;
         std::size_t size() const { return diag.size(); }
     };
     void coarsen(const Level& fine, const std::vector<std::array<int, 3>>& ijk, Level& coarse,
