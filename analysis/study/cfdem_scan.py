@@ -49,6 +49,8 @@ VARIANTS = [
                                                                    "coupling_interval": "50"}),
     ("porosity 5, d eps/dt in continuity, coupling interval 25", {"cfdem_porosity": "5", "void_fraction_rate": "true",
                                                                    "coupling_interval": "25"}),
+    ("porosity 5, d eps/dt in continuity, coupling interval 12", {"cfdem_porosity": "5", "void_fraction_rate": "true",
+                                                                   "coupling_interval": "12"}),
     ("porosity 5, seed 2", {"cfdem_porosity": "5", "seed": "2"}),
     ("porosity 5, model B", {"cfdem_porosity": "5", "model_type": '"B"'}),
     ("porosity 1, model B", {"model_type": '"B"'}),
