@@ -61,7 +61,10 @@ RunOutcome runStages(World& world, const std::vector<Stage>& stages, bool restar
             if (inStage >= steps || conditionMet(world, stage, inStage)) break;
             if (stopRequested())
                 return finish(RunStatus::Interrupted, "interrupted at t = " + std::to_string(world.time) + " s");
-            if (!world.advance()) return finish(RunStatus::Failed, *world.failure());
+            if (!world.advance()) {
+                out.smallerStepMayHelp = !world.failureFromPlugin();
+                return finish(RunStatus::Failed, *world.failure());
+            }
             if (remainingSteps > 0) --remainingSteps;
             if (progress && (world.step & 63) == 0) {
                 const double since = std::chrono::duration<double>(Clock::now() - lastReport).count();

@@ -109,6 +109,11 @@ bool World::stepFailed(bool finite)
                                     "the smaller diameter)"
                                   : "the state became non-finite") +
                " at step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + diagnose();
+    for (const auto& p : plugins)
+        if (const auto account = p->explainFailure()) {
+            *mFailure += "; " + *account;
+            mFailureFromPlugin = true;
+        }
     return false;
 }
 
@@ -129,6 +134,7 @@ bool World::advance()
         computeForces();
     } catch (const StepFailure& e) {
         mFailure = std::string("step ") + std::to_string(step + 1) + ": " + e.what();
+        mFailureFromPlugin = true;
         return false;
     }
 
@@ -146,6 +152,7 @@ bool World::advance()
         }
     } catch (const StepFailure& e) {
         mFailure = "step " + std::to_string(step) + " (t = " + std::to_string(time) + " s): " + e.what();
+        mFailureFromPlugin = true;
         return false;
     }
     return true;

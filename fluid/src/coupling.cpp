@@ -2,13 +2,15 @@
 // fluid's forces: drag (semi-implicit, through the store's implicit force), pressure gradient
 // and viscous stress, and the added mass through an effective mass. Every k steps it hands
 // the particles' drag impulses to the fluid through the void-fraction weights, maps the void
-// fraction again and advances the fluid model; with `overlap`, that fluid step runs on a
-// second thread while the DEM advances the next interval (docs/fluid.md, "Overlapped fluid steps").
+// fraction again and advances the fluid model; with `overlap`, that fluid step runs beside the
+// DEM while it advances the next interval (docs/fluid.md, "Overlapped fluid steps").
 #include "fluid_coupling.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <iomanip>
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include <tbb/global_control.h>
@@ -94,6 +96,8 @@ void FluidCoupling::addFluidForces(StepView& w)
     }
     mEpsP.resize(n), mRe.resize(n), mD.resize(n), mFhat.resize(n);
     mSlipTarget.resize(n);
+    mExplicitForce.assign(n, Vec3{});
+    mStrongest = {};
     const std::vector<Vec3>& fluidVelocity = mSettings.overlap ? mSampled.velocity : mFields.velocity;
     const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
     const bool archimedes = modelB && !mSettings.bfull; // else the sampled pressure gradient carries buoyancy
@@ -141,9 +145,13 @@ void FluidCoupling::addFluidForces(StepView& w)
                 f += v * sampleSampled(s, mSampled.viscousStress);
         }
         P.force[i] += f;
+        mExplicitForce[i] = f;
         if (mSettings.holdBetweenFluidSteps) mHeldForce[P.id[i]] = f;
     }
-    if (!mSettings.forces.drag) return;
+    if (!mSettings.forces.drag) {
+        for (std::size_t i = 0; i < n; ++i) noteStrongest(P, i, Vec3{});
+        return;
+    }
     const pellet_drag_batch batch{n,           mEpsP.data(), mRe.data(), mD.data(), mFluid.density, mFluid.viscosity,
                                   mFhat.data()};
     mLaw.evaluate(&batch);
@@ -154,10 +162,36 @@ void FluidCoupling::addFluidForces(StepView& w)
                               " at eps = " + std::to_string(mEpsP[i]) + ", Re = " + std::to_string(mRe[i]));
         // F_d = 3 pi mu d eps Fhat (u - v) in model A, divided by eps in model B.
         const double K = 3.0 * std::numbers::pi * mFluid.viscosity * mD[i] * (modelB ? 1.0 : mEpsP[i]) * mFhat[i];
-        F.set(i, K,
-              mFluctuation ? mFluctuation->target(P.id[i], w.step, w.settings.dt, mD[i], mSlipTarget[i], P.velocity[i])
-                           : mSlipTarget[i]);
+        const Vec3 target =
+            mFluctuation ? mFluctuation->target(P.id[i], w.step, w.settings.dt, mD[i], mSlipTarget[i], P.velocity[i])
+                         : mSlipTarget[i];
+        F.set(i, K, target);
+        noteStrongest(P, i, K * (target - P.velocity[i]));
     }
+}
+
+void FluidCoupling::noteStrongest(const ParticleStore& P, std::size_t i, const Vec3& drag)
+{
+    const double weight = P.mass[i] * norm(mFluid.gravity);
+    if (!(weight > 0.0)) return; // no gravity: no scale to judge a force by
+    const double ratio = norm(mExplicitForce[i] + drag) / weight;
+    if (ratio <= mStrongest.ratio) return;
+    mStrongest = {ratio, P.id[i], P.position[i], mExplicitForce[i], drag, mEpsP[i]};
+}
+
+std::optional<std::string> FluidCoupling::explainFailure() const
+{
+    if (mStrongest.ratio < kFluidDrivenRatio) return std::nullopt;
+    const StrongestFluidForce& s = mStrongest;
+    std::ostringstream m;
+    m << std::setprecision(4) << "the fluid drove it: at its last sampling the fluid pushed particle id " << s.id
+      << " at (" << s.position.x << ", " << s.position.y << ", " << s.position.z << ") m with " << s.ratio
+      << " times its weight (drag " << norm(s.drag) << " N, pressure gradient and viscous stress "
+      << norm(s.explicitForce) << " N; void fraction there " << s.voidFraction
+      << ") - a fluid field, not the DEM's time step: a void fraction that jumps between cells "
+      << "and fluid steps (void_fraction = \"cfdem_big_particle\" on short fluid steps; docs/study.md, \"The CFDEM "
+      << "mode's fluid step\") or a fluid step too long for the drag (implicit_drag = true)";
+    return m.str();
 }
 
 void FluidCoupling::afterStep(StepView& w)

@@ -129,6 +129,13 @@ public:
 
     void afterStep(StepView& w) override;
 
+    /// A failed step's account when the fluid's force on some particle, at its last sampling,
+    /// exceeded kFluidDrivenRatio times its weight (docs/reliability.md). In a bed the fluid
+    /// carries about each particle's buoyant weight, a few times it in a transient; ten times
+    /// is no state of a bed.
+    static constexpr double kFluidDrivenRatio = 10.0;
+    std::optional<std::string> explainFailure() const override;
+
     void finish(World& w, RunStatus status) override;
 
 private:
@@ -232,7 +239,17 @@ private:
     std::uint64_t mDemSteps = 0, mInterpolationTicks = 0;
     std::size_t mParticles = 0;
     bool mResample = true;
-    std::vector<Vec3> mHeldForce; ///< explicit fluid force by particle id (held between fluid steps)
+    std::vector<Vec3> mHeldForce;     ///< explicit fluid force by particle id (held between fluid steps)
+    std::vector<Vec3> mExplicitForce; ///< this sampling's pressure-gradient and viscous force by index
+    /// The largest fluid force relative to a particle's weight at the last sampling.
+    struct StrongestFluidForce {
+        double ratio = 0.0;
+        ParticleId id = 0;
+        Vec3 position, explicitForce, drag;
+        double voidFraction = 1.0;
+    };
+    StrongestFluidForce mStrongest;
+    void noteStrongest(const ParticleStore& P, std::size_t i, const Vec3& drag);
     std::optional<DragFluctuation> mFluctuation;
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, turbulence = 0;

@@ -221,8 +221,8 @@ int run(const std::string& path, const std::string& out, const std::string& rest
     if (!quiet || o.status != RunStatus::Completed) {
         std::ostream& os = o.status == RunStatus::Completed ? std::cout : std::cerr;
         os << std::setprecision(6) << (o.status == RunStatus::Failed ? "error: run failed: " : "") << o.message << "\n";
-        // Never the dt that just failed: at most half of it.
-        if (o.status == RunStatus::Failed)
+        // Never the dt that just failed: at most half of it; none when a plugin caused it.
+        if (o.status == RunStatus::Failed && o.smallerStepMayHelp)
             os << "  suggested dt: " << std::min(automaticTimeStep(sc.scales, sc.policy), 0.5 * w.settings.dt)
                << " s (now " << w.settings.dt << " s)\n";
     }

@@ -94,6 +94,24 @@ TEST(Cli, CheckRefusesWhatTheFluidsSetUpWouldRefuse)
     EXPECT_NE(r.out.find("at most d/2"), std::string::npos) << r.out;
 }
 
+TEST(Cli, ARunTheFluidBlowsUpSaysSoAndSuggestsNoShorterStep)
+{
+    // CFDEM's big particle with d eps/dt in continuity on 1.1-ms fluid steps: at the eighth fluid
+    // step the pressure increment that absorbs a cell's jump of eps throws a sphere into the
+    // wall (docs/study.md, "The CFDEM mode's fluid step"). The error names the fluid, the
+    // particle and the field; a shorter DEM step would not help, so none is suggested.
+    pellet::test::TempDir dir("cli-fluid-blowup");
+    const auto scene = (pellet::test::sourceDir() / "scenarios/study/validation_cfdem.toml").string();
+    const Result r = shell("run " + scene + " --quiet --threads 2 --out " + (dir.path / "x.h5").string() +
+                           " --set fluid.coupling_interval=25 --set fluid.void_fraction_rate=true"
+                           " --set stage.ramp.duration=0.01 --set stage.fluidized.duration=0.01");
+    EXPECT_EQ(r.code, 3) << r.out;
+    EXPECT_NE(r.out.find("the fluid drove it"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("pressure gradient"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("times its weight"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("suggested dt"), std::string::npos) << r.out;
+}
+
 TEST(Cli, ADragConstantIsCheckedAndBelongsToTheScenesLaw)
 {
     // The main job's law is Richardson-Zaki: its exponent may be set within its range; Wen-Yu's

@@ -92,6 +92,10 @@ public:
     virtual void loadState(PluginState /*state*/) {}
     /// Point fields for the output's snapshots, if the plugin has any.
     virtual std::optional<PointFields> pointFields() const { return std::nullopt; }
+    /// After a failed step: the plugin's account of it when its own forces drove the failure
+    /// (a fluid that pushed a particle with many times its weight), else nothing. The run's
+    /// error then says so instead of suggesting a shorter DEM step.
+    virtual std::optional<std::string> explainFailure() const { return std::nullopt; }
     /// The uniform acceleration the plugin gives every particle (gravity), if it does, so that
     /// the scene can hand the same field to the plugins built after it (the fluid's).
     virtual std::optional<Vec3> uniformAcceleration() const { return std::nullopt; }

@@ -37,6 +37,7 @@ struct Progress {
 struct RunOutcome {
     RunStatus status = RunStatus::Completed;
     std::string message;
+    bool smallerStepMayHelp = false; ///< failed in the DEM's own step (not by a plugin's doing)
     double wallSeconds = 0.0;
 };
 

@@ -106,6 +106,9 @@ public:
     bool advance();
 
     const std::optional<std::string>& failure() const { return mFailure; }
+    /// Whether a plugin caused the failure (it threw StepFailure, or its explainFailure() holds
+    /// its forces responsible): a shorter DEM step would not help.
+    bool failureFromPlugin() const { return mFailureFromPlugin; }
 
     // Read access to contacts, for outputs and analyses.
     const PairList& pairs() const { return mPairs; }
@@ -155,6 +158,7 @@ private:
     struct Kernels;
     std::unique_ptr<Kernels> mKernels; // the contact coefficient table and dispatch
     std::optional<std::string> mFailure;
+    bool mFailureFromPlugin = false;
     std::atomic<bool> mPassedThrough{false}; // set by the contact kernels: the step blew up
     std::uint64_t mLapStart = 0;
 };
