@@ -3,9 +3,6 @@
 // prepared for sampling and installed.
 #include "fluid_coupling.hpp"
 
-#include "pellet/engine/parallel.hpp"
-
-#include <cmath>
 #include <iostream>
 #include <sstream>
 
@@ -85,19 +82,14 @@ void FluidCoupling::solveFluidStep()
 void FluidCoupling::checkCourantNumber() const
 {
     const double h = mGrid->cellSize();
-    const std::vector<Vec3>& u = mFields.velocity;
-    // The largest |u|^2, in parallel (a maximum is exact in any order); its cell only when it fails.
-    const double fastest2 = orderFreeReduce(
-        u.size(), 0.0,
-        [&](const IndexRange& r, double m) {
-            for (std::size_t c = r.begin(); c != r.end(); ++c) m = std::max(m, dot(u[c], u[c]));
-            return m;
-        },
-        [](double a, double b) { return std::max(a, b); }, kLightInlineMax);
-    const double fastest = std::sqrt(fastest2), courant = fastest * mCaptured.interval / h;
-    if (courant <= 10.0) return;
     std::size_t worst = 0;
-    while (dot(u[worst], u[worst]) < fastest2) ++worst;
+    double fastest = 0.0;
+    for (std::size_t c = 0; c < mFields.velocity.size(); ++c) {
+        const double u = norm(mFields.velocity[c]);
+        if (u > fastest) fastest = u, worst = c;
+    }
+    const double courant = fastest * mCaptured.interval / h;
+    if (courant <= 10.0) return;
     const Vec3 x = mGrid->center(worst);
     std::ostringstream m;
     m << "the " << mModel->name() << " fluid model's velocity field ran away: |u| = " << fastest << " m/s in cell "

@@ -81,14 +81,8 @@ double VolumeAveraged::divergence(std::size_t c, double t, double dt, const std:
 
 double VolumeAveraged::continuityResidual(double t, double dt, const std::vector<double>& epsOld) const
 {
-    // A maximum is exact in any order: the cells in parallel.
-    const double worst = orderFreeReduce(
-        mGrid->size(), 0.0,
-        [&](const IndexRange& r, double m) {
-            for (std::size_t c = r.begin(); c != r.end(); ++c) m = std::max(m, std::abs(divergence(c, t, dt, epsOld)));
-            return m;
-        },
-        [](double a, double b) { return std::max(a, b); }, kLightInlineMax);
+    double worst = 0.0;
+    for (std::size_t c = 0; c < mGrid->size(); ++c) worst = std::max(worst, std::abs(divergence(c, t, dt, epsOld)));
     const double inflow = std::max(1e-30, mFluid.superficialVelocity(t) * mGrid->region().crossSection());
     return worst / inflow;
 }
