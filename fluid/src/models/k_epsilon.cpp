@@ -1,7 +1,5 @@
 #include "k_epsilon.hpp"
 
-#include <tbb/parallel_invoke.h>
-
 #include <algorithm>
 #include <cmath>
 
@@ -45,7 +43,7 @@ void KEpsilon::initialize(const FluidProperties& fluid, double t)
 void KEpsilon::updateViscosity()
 {
     mNut.resize(mK.size());
-    forCells(mK.size(), [&](std::size_t c) { mNut[c] = Cmu * mK[c] * mK[c] / mE[c]; });
+    for (std::size_t c = 0; c < mK.size(); ++c) mNut[c] = Cmu * mK[c] * mK[c] / mE[c];
 }
 
 double KEpsilon::strainRate2(const std::vector<Vec3>& u, std::size_t c) const
@@ -103,17 +101,16 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
     const Grid& g = mGrid;
     const std::size_t n = g.size();
     const double h = g.cellSize(), nu = fluid.viscosity / fluid.density;
-    for (FieldSystem& sys : mSystems) {
-        if (sys.A.diag.size() == n) continue;
-        sys.A.resize(n);
-        sys.b.resize(n);
+    if (mA.diag.size() != n) {
+        mA.resize(n);
         for (std::size_t c = 0; c < n; ++c)
             for (std::size_t f = 0; f < 6; ++f) {
                 const auto nb = g.neighbors(c)[f];
-                sys.A.neighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+                mA.neighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
             }
     }
     mProduction.resize(n);
+    mB.resize(n);
     forCells(n, [&](std::size_t c) { mProduction[c] = mNut[c] * strainRate2(u, c); });
     mKOld = mK, mEOld = mE; // into the kept arrays: no allocation per step
     const std::vector<double>&kOld = mKOld, &eOld = mEOld;
@@ -123,12 +120,10 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
     const double inflow = fluid.superficialVelocity(t + dt);
     // One field: (alpha V/dt + alpha V sink) q + advection - diffusion = alphaOld V q^n/dt + alpha V
     // source, with the sink and source rates from the old k and e.
-    auto solveField = [&](FieldSystem& sys, std::vector<double>& q, double sigma, double inletValue, auto sinkRate,
-                          auto source) {
-        StencilMatrix& A = sys.A;
+    auto solveField = [&](std::vector<double>& q, double sigma, double inletValue, auto sinkRate, auto source) {
         forCells(n, [&](std::size_t c) {
             if (mWallCell[c]) {
-                A.diag[c] = 1.0, A.off[c] = {}, sys.b[c] = q[c];
+                mA.diag[c] = 1.0, mA.off[c] = {}, mB[c] = q[c];
                 return;
             }
             const double V = g.openVolume(c);
@@ -145,26 +140,19 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
             }
             double b = alphaOld[c] * V * q[c] / dt + alpha[c] * V * source(c);
             if (addUpwindAdvection(g, flux, c, diag, off)) b += inflow * g.openFraction()[c] * h * h * inletValue;
-            A.diag[c] = diag;
-            A.off[c] = off;
-            sys.b[c] = b;
+            mA.diag[c] = diag;
+            mA.off[c] = off;
+            mB[c] = b;
         });
-        solveBiCGStab(A, sys.b, q, 1e-5, sys.work, "k-epsilon");
+        solveBiCGStab(mA, mB, q, 1e-5, mWork, "k-epsilon");
     };
-    // Two independent solves, side by side: each one's loops scale poorly on their own.
-    tbb::parallel_invoke(
-        [&] {
-            solveField(
-                mSystems[0], mK, sigmaK, inletK(fluid, t + dt), [&](std::size_t c) { return eOld[c] / kOld[c]; },
-                [&](std::size_t c) { return mProduction[c]; });
-        },
-        [&] {
-            solveField(
-                mSystems[1], mE, sigmaE, inletEpsilon(fluid, t + dt),
-                [&](std::size_t c) { return C2 * eOld[c] / kOld[c]; },
-                [&](std::size_t c) { return C1 * mProduction[c] * eOld[c] / kOld[c]; });
-        });
-    forCells(n, [&](std::size_t c) { mK[c] = std::max(kFloor, mK[c]), mE[c] = std::max(eFloor, mE[c]); });
+    solveField(
+        mK, sigmaK, inletK(fluid, t + dt), [&](std::size_t c) { return eOld[c] / kOld[c]; },
+        [&](std::size_t c) { return mProduction[c]; });
+    solveField(
+        mE, sigmaE, inletEpsilon(fluid, t + dt), [&](std::size_t c) { return C2 * eOld[c] / kOld[c]; },
+        [&](std::size_t c) { return C1 * mProduction[c] * eOld[c] / kOld[c]; });
+    for (std::size_t c = 0; c < n; ++c) mK[c] = std::max(kFloor, mK[c]), mE[c] = std::max(eFloor, mE[c]);
 }
 
 void KEpsilon::advanceExplicit(const FluidProperties& fluid, double t, double dt, const std::vector<Vec3>& u,

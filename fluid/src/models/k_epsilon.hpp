@@ -67,15 +67,9 @@ private:
     double mLength;
     std::vector<double> mK, mE, mNut, mWall;
     std::vector<char> mWallCell;
-    /// implicitTransport: each field's system, right-hand side and solver's work (k and epsilon
-    /// are solved at once, each from the old k and epsilon).
-    struct FieldSystem {
-        StencilMatrix A;
-        std::vector<double> b;
-        BiCGStabWork<double> work;
-    };
-    std::array<FieldSystem, 2> mSystems;
-    std::vector<double> mProduction, mKOld, mEOld;
+    StencilMatrix mA; ///< implicitTransport: the system of one field
+    std::vector<double> mB, mProduction, mKOld, mEOld;
+    BiCGStabWork<double> mWork;
 };
 
 } // namespace pellet::fluid
