@@ -21,13 +21,25 @@ namespace pellet::cli {
 
 namespace {
 
+/// Text in Markdown's code quotes (appended piecewise: gcc 12 warns, wrongly, of an overlapping
+/// copy in "`" + s + "`").
+std::string code(const std::string& text)
+{
+    std::string out(1, '`');
+    out += text;
+    out += '`';
+    return out;
+}
+
 /// A key's allowed values: its choices (quoted in Markdown) or its numeric range.
 std::string allowedValues(const ParamSpec& p, bool markdown)
 {
     if (p.choices.empty()) return allowedRange(p);
-    const std::string quote = markdown ? "`" : "";
     std::string out;
-    for (const auto& c : p.choices) out += (out.empty() ? "" : ", ") + quote + c + quote;
+    for (const auto& c : p.choices) {
+        if (!out.empty()) out += ", ";
+        out += markdown ? code(c) : c;
+    }
     return out;
 }
 
@@ -65,7 +77,7 @@ void markdownTable(const std::string& title, const std::string& doc, const std::
     std::cout << "| key | type | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n";
     for (const auto& p : params)
         std::cout << "| `" << p.key << "` | " << typeName(p.type) << " | " << p.unit << " | "
-                  << (p.fallback ? "`" + tomlText(*p.fallback) + "`" : (p.optional ? "(see meaning)" : "**required**"))
+                  << (p.fallback ? code(tomlText(*p.fallback)) : (p.optional ? "(see meaning)" : "**required**"))
                   << " | " << allowedValues(p, true) << " | " << p.doc << " |\n";
 }
 
