@@ -22,7 +22,9 @@ public:
                  1) // one slot for the thread that waits
     {
     }
-    ~FluidStepRunner()
+    // noexcept although tbb::task_group's destructor is not (it throws when no one waited): this
+    // one waits first, and the plugin that owns it has a non-throwing destructor like every plugin.
+    ~FluidStepRunner() noexcept
     {
         try {
             wait();
