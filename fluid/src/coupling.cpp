@@ -87,9 +87,6 @@ void FluidCoupling::addFluidForces(StepView& w)
     auto& P = w.particles;
     mParticles = P.size();
     const std::size_t n = P.size();
-    // Held forces come from the newest void fraction; sampled ones interpolate in time.
-    const double alpha =
-        mSettings.holdBetweenFluidSteps ? 1.0 : std::min(1.0, double(w.step - mLastFluidStep) / mSettings.interval);
     if (mSettings.holdBetweenFluidSteps) {
         const ParticleId top = n ? *std::max_element(P.id.begin(), P.id.end()) : 0;
         mHeldForce.assign(std::size_t(top) + 1, Vec3{});
@@ -99,18 +96,24 @@ void FluidCoupling::addFluidForces(StepView& w)
     mExplicitForce.assign(n, Vec3{});
     mStrongest = {};
     const std::vector<Vec3>& fluidVelocity = mSettings.overlap ? mSampled.velocity : mFields.velocity;
-    const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
-    const bool archimedes = modelB && !mSettings.bfull; // else the sampled pressure gradient carries buoyancy
-    const bool layered = mModel->layered();
-    const std::size_t perLayer = mGrid->cellsPerLayer();
-    auto sampleSampled = [&](const Stencil& s, const std::vector<Vec3>& f) {
-        return layered ? sampleByLayer(s, f, perLayer) : sample(s, f);
-    };
-    // The fields were written by the fluid's thread, on the other core: every line read is
-    // a miss. The stencils first, each cell's lines requested as it is found, so that the
-    // misses overlap instead of stalling the sampling one after another.
-    mStencils.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
+    findStencils(P, fluidVelocity);
+    // Held forces come from the newest void fraction; sampled ones interpolate in time.
+    const double alpha =
+        mSettings.holdBetweenFluidSteps ? 1.0 : std::min(1.0, double(w.step - mLastFluidStep) / mSettings.interval);
+    addExplicitForces(P, alpha, fluidVelocity);
+    if (mSettings.forces.drag)
+        setDrag(w);
+    else
+        for (std::size_t i = 0; i < n; ++i) noteStrongest(P, i, Vec3{});
+}
+
+void FluidCoupling::findStencils(const ParticleStore& P, const std::vector<Vec3>& fluidVelocity)
+{
+    // The fields were written by the fluid's step, on the other core: every line read is a
+    // miss. The stencils first, each cell's lines requested as it is found, so that the misses
+    // overlap instead of stalling the sampling one after another.
+    mStencils.resize(P.size());
+    for (std::size_t i = 0; i < P.size(); ++i) {
         mStencils[i] =
             mSettings.centreCellSampling ? centreCell(*mGrid, P.position[i]) : trilinear(*mGrid, P.position[i]);
         const Stencil& s = mStencils[i];
@@ -120,15 +123,26 @@ void FluidCoupling::addFluidForces(StepView& w)
             __builtin_prefetch(&fluidVelocity[c]);
         }
     }
-    for (std::size_t i = 0; i < n; ++i) {
+}
+
+void FluidCoupling::addExplicitForces(ParticleStore& P, double alpha, const std::vector<Vec3>& fluidVelocity)
+{
+    const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
+    const bool archimedes = modelB && !mSettings.bfull; // else the sampled pressure gradient carries buoyancy
+    const bool layered = mModel->layered();
+    const std::size_t perLayer = mGrid->cellsPerLayer();
+    auto sampleSampled = [&](const Stencil& s, const std::vector<Vec3>& f) {
+        return layered ? sampleByLayer(s, f, perLayer) : sample(s, f);
+    };
+    for (std::size_t i = 0; i < P.size(); ++i) {
         const Stencil& s = mStencils[i];
         mD[i] = 2.0 * P.radius[i];
         if (s.count == 0) { // outside the fluid region: no fluid force
             mEpsP[i] = 1.0, mRe[i] = 1e-12, mSlipTarget[i] = P.velocity[i];
             continue;
         }
-        // Each field sampled is a cache miss per corner here (the fluid's thread wrote it):
-        // only what is not known to be zero or weighted out is read.
+        // Each field sampled is a cache miss per corner here (the fluid's step wrote it): only
+        // what is not known to be zero or weighted out is read.
         const double epsNow = sample(s, mSampled.voidFraction);
         const double eps = alpha == 1.0 ? epsNow : (1.0 - alpha) * sample(s, mEpsPrevious) + alpha * epsNow;
         const Vec3 u = sample(s, fluidVelocity);
@@ -148,14 +162,16 @@ void FluidCoupling::addFluidForces(StepView& w)
         mExplicitForce[i] = f;
         if (mSettings.holdBetweenFluidSteps) mHeldForce[P.id[i]] = f;
     }
-    if (!mSettings.forces.drag) {
-        for (std::size_t i = 0; i < n; ++i) noteStrongest(P, i, Vec3{});
-        return;
-    }
+}
+
+void FluidCoupling::setDrag(StepView& w)
+{
+    auto& P = w.particles;
+    const std::size_t n = P.size();
+    const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
     const pellet_drag_batch batch{n,           mEpsP.data(), mRe.data(), mD.data(), mFluid.density, mFluid.viscosity,
                                   mFhat.data()};
     mLaw.evaluate(&batch);
-    auto& F = P.implicitForce;
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(mFhat[i]) || mFhat[i] < 0.0)
             throw StepFailure("drag law '" + mLaw.name + "' returned " + std::to_string(mFhat[i]) +
@@ -165,7 +181,7 @@ void FluidCoupling::addFluidForces(StepView& w)
         const Vec3 target =
             mFluctuation ? mFluctuation->target(P.id[i], w.step, w.settings.dt, mD[i], mSlipTarget[i], P.velocity[i])
                          : mSlipTarget[i];
-        F.set(i, K, target);
+        P.implicitForce.set(i, K, target);
         noteStrongest(P, i, K * (target - P.velocity[i]));
     }
 }

@@ -125,7 +125,12 @@ public:
         for (std::size_t i = 0; i < P.size(); ++i) P.force[i] += mHeldForce[P.id[i]];
     }
 
+    /// Samples the fields at each particle and gives it the fluid's forces: its cells
+    /// (findStencils), the pressure-gradient and viscous forces, the drag law's K and target.
     void addFluidForces(StepView& w);
+    void findStencils(const ParticleStore& P, const std::vector<Vec3>& fluidVelocity);
+    void addExplicitForces(ParticleStore& P, double alpha, const std::vector<Vec3>& fluidVelocity);
+    void setDrag(StepView& w);
 
     void afterStep(StepView& w) override;
 
