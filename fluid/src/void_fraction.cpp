@@ -355,6 +355,44 @@ template <class F> void blocked(std::size_t n, F&& f)
     for (std::size_t j = 0; c < n; ++c, ++j) f(c, j);
 }
 
+/// Jacobi-preconditioned conjugate gradients for A x = rhs from x, until no residual exceeds
+/// tol (at most 1000 iterations); apply(x, y) sets y = A x. The work vectors are the buffer's.
+template <class T, class Buffer, class Apply>
+void conjugateGradients(Apply&& apply, const std::vector<double>& inverse, const std::vector<T>& rhs, std::vector<T>& x,
+                        double tol, Buffer& w)
+{
+    const std::size_t n = x.size();
+    std::vector<T>&r = w.r, &z = w.z, &p = w.p, &ap = w.ap;
+    apply(x, ap);
+    Partials<T> start;
+    blocked(n, [&](std::size_t c, std::size_t j) {
+        r[c] = rhs[c] - ap[c];
+        z[c] = inverse[c] * r[c];
+        p[c] = z[c];
+        start.add(j, mul(r[c], z[c]), largest(r[c]));
+    });
+    T rz = start.sum();
+    double rmax = start.max();
+    for (int it = 0; it < 1000 && rmax > tol; ++it) {
+        apply(p, ap);
+        Partials<T> dot;
+        blocked(n, [&](std::size_t c, std::size_t j) { dot.add(j, mul(p[c], ap[c]), 0.0); });
+        const T alpha = ratio(rz, dot.sum());
+        Partials<T> update;
+        blocked(n, [&](std::size_t c, std::size_t j) {
+            x[c] += mul(alpha, p[c]);
+            r[c] -= mul(alpha, ap[c]);
+            z[c] = inverse[c] * r[c];
+            update.add(j, mul(r[c], z[c]), largest(r[c]));
+        });
+        const T rzNew = update.sum();
+        rmax = update.max();
+        const T beta = ratio(rzNew, rz);
+        rz = rzNew;
+        for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + mul(beta, p[c]);
+    }
+}
+
 } // namespace
 
 /// Implicit diffusion of an amount per cell (volume or momentum): filterSteps backward-Euler
@@ -406,12 +444,8 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     // 14 (the fuzz preset's compiler) does not allow for bindings.
     Buffers<T>& buffer = buffers<T>();
     std::vector<T>& conc = buffer.conc;
-    std::vector<T>& r = buffer.r;
-    std::vector<T>& z = buffer.z;
-    std::vector<T>& p = buffer.p;
-    std::vector<T>& ap = buffer.ap;
     std::vector<T>& rhs = buffer.rhs;
-    for (auto* v : {&conc, &r, &z, &p, &ap, &rhs}) v->resize(n);
+    for (auto* v : {&conc, &buffer.r, &buffer.z, &buffer.p, &buffer.ap, &rhs}) v->resize(n);
     T total{};
     for (std::size_t c = 0; c < n; ++c) {
         total += amount[c0 + c];
@@ -420,7 +454,7 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
     const bool warmStart = guess.first == c0 && guess.count == n && int(guess.steps.size()) == mSettings.filterSteps;
     guess.steps.resize(std::size_t(mSettings.filterSteps));
     for (int step = 0; step < mSettings.filterSteps; ++step) {
-        // Jacobi-preconditioned conjugate gradients from the last fluid step's solution.
+        // From the last fluid step's solution.
         double bmax = 0.0;
         for (std::size_t c = 0; c < n; ++c) {
             rhs[c] = g.openVolume(c0 + c) * conc[c];
@@ -428,35 +462,7 @@ template <class T> void VoidFraction::filter(std::vector<T>& amount, WarmStart<T
         }
         auto& last = guess.steps[std::size_t(step)];
         if (warmStart) conc = last;
-        apply(conc, ap);
-        Partials<T> start;
-        blocked(n, [&](std::size_t c, std::size_t j) {
-            r[c] = rhs[c] - ap[c];
-            z[c] = inverse[c] * r[c];
-            p[c] = z[c];
-            start.add(j, mul(r[c], z[c]), largest(r[c]));
-        });
-        T rz = start.sum();
-        double rmax = start.max();
-        const double tol = mSettings.filterTolerance * bmax;
-        for (int it = 0; it < 1000 && rmax > tol; ++it) {
-            apply(p, ap);
-            Partials<T> dot;
-            blocked(n, [&](std::size_t c, std::size_t j) { dot.add(j, mul(p[c], ap[c]), 0.0); });
-            const T alpha = ratio(rz, dot.sum());
-            Partials<T> update;
-            blocked(n, [&](std::size_t c, std::size_t j) {
-                conc[c] += mul(alpha, p[c]);
-                r[c] -= mul(alpha, ap[c]);
-                z[c] = inverse[c] * r[c];
-                update.add(j, mul(r[c], z[c]), largest(r[c]));
-            });
-            const T rzNew = update.sum();
-            rmax = update.max();
-            const T beta = ratio(rzNew, rz);
-            rz = rzNew;
-            for (std::size_t c = 0; c < n; ++c) p[c] = z[c] + mul(beta, p[c]);
-        }
+        conjugateGradients(apply, inverse, rhs, conc, mSettings.filterTolerance * bmax, buffer);
         last = conc;
     }
     guess.first = c0, guess.count = n;
