@@ -65,6 +65,21 @@ double openLength(const Region& r, double at, double a, double b, bool alongX)
     return std::max(0.0, std::min(b, hi) - std::max(a, lo));
 }
 
+/// The cells must tile a periodic width exactly: an even number of them, centred on the axis.
+void checkPeriodicTiling(const Region& region, double widthX, double widthY, double h)
+{
+    if (region.shape != Region::Shape::Box)
+        throw std::invalid_argument("fluid grid: only a box region can be periodic");
+    for (int k = 0; k < 2; ++k) {
+        const double width = k == 0 ? widthX : widthY, cells = width / h;
+        if (region.periodic[std::size_t(k)] &&
+            (std::abs(cells - std::round(cells)) > 1e-6 || int(std::round(cells)) % 2 != 0))
+            throw std::invalid_argument(
+                std::string("fluid grid: a periodic box needs an even number of cells across ") + (k == 0 ? "x" : "y") +
+                " (width " + std::to_string(width) + " m, cell " + std::to_string(h) + " m)");
+    }
+}
+
 } // namespace
 
 Grid::Grid(const Region& region, double requested) : mRegion(region), mH(requested)
@@ -93,20 +108,7 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
     const int nx = int(std::ceil(0.5 * (xhi - xlo) / h - 1e-9)), ny = int(std::ceil(0.5 * (yhi - ylo) / h - 1e-9));
     mOrigin = {cx, cy, region.zMin};
     mWraps = region.periodic[0] || region.periodic[1] || region.periodic[2];
-    if (mWraps) {
-        if (region.shape != Region::Shape::Box)
-            throw std::invalid_argument("fluid grid: only a box region can be periodic");
-        // The cells must tile a periodic width exactly: an even number of them, centred on the axis.
-        for (int k = 0; k < 2; ++k) {
-            const double width = k == 0 ? xhi - xlo : yhi - ylo, cells = width / h;
-            if (region.periodic[std::size_t(k)] &&
-                (std::abs(cells - std::round(cells)) > 1e-6 || int(std::round(cells)) % 2 != 0))
-                throw std::invalid_argument(
-                    std::string("fluid grid: a periodic box needs an even number of cells across ") +
-                    (k == 0 ? "x" : "y") + " (width " + std::to_string(width) + " m, cell " + std::to_string(h) +
-                    " m)");
-        }
-    }
+    if (mWraps) checkPeriodicTiling(region, xhi - xlo, yhi - ylo, h);
 
     // The cross-section's cells, then the same pattern on every layer.
     std::vector<std::pair<std::array<int, 2>, double>> section;
@@ -133,6 +135,15 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
     }
     mIndex = std::make_unique<Index>(grid);
 
+    connectCells();
+    computeWalls(nx, ny);
+}
+
+/// Each cell's six neighbours (found in the tree, wrapped on periodic axes) and the open
+/// fraction of each face.
+void Grid::connectCells()
+{
+    const double h = mH;
     static constexpr int dir[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
     mNeighbors.resize(mIjk.size());
     mFace.resize(mIjk.size());
@@ -158,7 +169,6 @@ Grid::Grid(const Region& region, double requested) : mRegion(region), mH(request
             }
             mFace[c][std::size_t(f)] = open;
         }
-    computeWalls(nx, ny);
 }
 
 /// The lateral wall's area and distance per cell. The cylinder's circle is walked in 2^16

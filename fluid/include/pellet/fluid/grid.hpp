@@ -86,6 +86,7 @@ public:
     int layers() const { return mLayers; }
 
 private:
+    void connectCells();
     void computeWalls(int nx, int ny);
     /// Integer coordinates moved into the box along its periodic axes.
     void wrap(int& i, int& j, int& k) const
