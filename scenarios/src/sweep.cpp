@@ -285,6 +285,54 @@ int drawPlots(const SweepPlan& plan, const std::filesystem::path& out)
     return 1;
 }
 
+/// Every case checked as `pellet run` would check it, before any runs: hours are not spent on
+/// a sweep whose tenth case has a bad override.
+void checkEveryCase(const SweepPlan& plan, const std::string& file)
+{
+    for (const auto& c : plan.cases) {
+        try {
+            LoadOptions lo;
+            lo.overrides = c.overrides;
+            loadScene(plan.scene, builtinRegistry(), lo);
+        } catch (const SceneError& e) {
+            throw SceneError(std::string(e.what()) + " (in " + c.id + " of " + file + ")");
+        }
+    }
+}
+
+/// The sweep file's threads, or the node's cores shared by the cases that run at once on it
+/// (MPI ranks on one node each run --jobs cases).
+int threadsPerCase(const SweepPlan& plan, int jobs, const Ranks& ranks)
+{
+    if (plan.threads > 0) return plan.threads;
+    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
+    const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+    const int perNode = std::max(1, jobs) * (ranks.size > 1 && local ? std::max(1, std::atoi(local)) : 1);
+    return std::max(1, cores / perNode);
+}
+
+/// Rank 0: the sweep's folder made, the cases already done read back into `results`, the others
+/// queued; says so.
+std::deque<std::size_t> casesToRun(const SweepPlan& plan, const CaseRunner& runner, const std::filesystem::path& out,
+                                   std::vector<CaseResult>& results, int jobs, const Ranks& ranks, int threads)
+{
+    std::filesystem::create_directories(out);
+    std::deque<std::size_t> queue;
+    std::size_t skipped = 0;
+    for (std::size_t i = 0; i < plan.cases.size(); ++i) {
+        results[i].index = i;
+        if (auto done = runner.prepare(i))
+            results[i] = *done, ++skipped;
+        else
+            queue.push_back(i);
+    }
+    std::cerr << "[sweep] " << plan.name << ": " << plan.cases.size() << " cases, " << skipped << " already done, "
+              << queue.size() << " to run, " << jobs << " at once"
+              << (ranks.size > 1 ? " on each of " + std::to_string(ranks.size) + " ranks" : "") << ", " << threads
+              << " thread" << (threads == 1 ? "" : "s") << " each" << std::endl;
+    return queue;
+}
+
 } // namespace
 
 int sweep(const SweepOptions& o)
@@ -292,17 +340,7 @@ int sweep(const SweepOptions& o)
     const SweepPlan plan = loadSweep(o.file);
     checkPlots(plan);
     if (o.dryRun) return dryRun(plan);
-    // Every case is checked like `pellet run` would before any runs: hours are not spent on a
-    // sweep whose tenth case has a bad override.
-    for (const auto& c : plan.cases) {
-        try {
-            LoadOptions lo;
-            lo.overrides = c.overrides;
-            loadScene(plan.scene, builtinRegistry(), lo);
-        } catch (const SceneError& e) {
-            throw SceneError(std::string(e.what()) + " (in " + c.id + " of " + o.file + ")");
-        }
-    }
+    checkEveryCase(plan, o.file);
     Ranks ranks;
 #ifdef PELLET_WITH_MPI
     if (launchedByMpirun()) {
@@ -325,31 +363,11 @@ int sweep(const SweepOptions& o)
                          "every rank would run the whole sweep");
 #endif
     const std::filesystem::path out = o.out;
-    const int cores = int(std::max(1u, std::thread::hardware_concurrency()));
-    // The cores shared by the cases that run at once on this node (MPI ranks on one node each run
-    // --jobs cases).
-    const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
-    const int perNode = std::max(1, o.jobs) * (ranks.size > 1 && local ? std::max(1, std::atoi(local)) : 1);
-    const int threads = plan.threads > 0 ? plan.threads : std::max(1, cores / perNode);
+    const int threads = threadsPerCase(plan, o.jobs, ranks);
     const CaseRunner runner(plan, out, threads);
-
     std::vector<CaseResult> results(plan.cases.size());
     std::deque<std::size_t> queue;
-    std::size_t skipped = 0;
-    if (ranks.rank == 0) {
-        std::filesystem::create_directories(out);
-        for (std::size_t i = 0; i < plan.cases.size(); ++i) {
-            results[i].index = i;
-            if (auto done = runner.prepare(i))
-                results[i] = *done, ++skipped;
-            else
-                queue.push_back(i);
-        }
-        std::cerr << "[sweep] " << plan.name << ": " << plan.cases.size() << " cases, " << skipped << " already done, "
-                  << queue.size() << " to run, " << o.jobs << " at once"
-                  << (ranks.size > 1 ? " on each of " + std::to_string(ranks.size) + " ranks" : "") << ", " << threads
-                  << " thread" << (threads == 1 ? "" : "s") << " each" << std::endl;
-    }
+    if (ranks.rank == 0) queue = casesToRun(plan, runner, out, results, o.jobs, ranks, threads);
 #ifdef PELLET_WITH_MPI
     if (ranks.size > 1) MPI_Barrier(MPI_COMM_WORLD); // the folders exist before any rank runs a case
 #endif
