@@ -513,70 +513,82 @@ SizeSpec sizeSpec(const Params& p)
     return s;
 }
 
+std::vector<ParamSpec> randomInsertionParams()
+{
+    return {intParam("count", "number of particles", std::nullopt, 1, 1e8),
+            stringParam("material", "material of the particles", std::nullopt),
+            stringParam("region", "shape of the region the centres are drawn in", "box", {"box", "cylinder"}),
+            vectorParam("min", "m", "box: lower corner", Vec3{}),
+            vectorParam("max", "m", "box: upper corner", Vec3{}),
+            vectorParam("center", "m", "cylinder: a point of its (vertical) axis; z is ignored", Vec3{}),
+            realParam("radius", "m", "cylinder: radius", 0.0, 0.0),
+            realParam("z_min", "m", "cylinder: bottom", 0.0),
+            realParam("z_max", "m", "cylinder: top", 0.0),
+            stringParam("distribution", "size distribution", "mono",
+                        {"mono", "discrete", "bidisperse", "normal", "lognormal"}),
+            realParam("diameter", "m",
+                      "mono: the diameter; bidisperse: the mean d of d(1 +- spread); normal and "
+                      "lognormal: the mean diameter",
+                      0.0, 0.0),
+            realListParam("diameters", "m", "discrete: the diameters", std::vector<double>{}, 0.0, kInf, true),
+            realListParam("fractions", "-", "discrete: number fraction of each diameter (adding up to 1)",
+                          std::vector<double>{}, 0.0, 1.0),
+            realParam("spread", "-", "bidisperse: relative half-difference s", 0.0, 0.0, 1.0),
+            realParam("sigma", "m", "normal and lognormal: standard deviation of the diameter", 0.0, 0.0),
+            realParam("min_diameter", "m", "normal and lognormal: truncation below", 0.0, 0.0),
+            realParam("max_diameter", "m", "normal and lognormal: truncation above", kInf, 0.0),
+            vectorParam("velocity", "m/s", "initial velocity of every particle", Vec3{}),
+            realParam("velocity_spread", "m/s", "adds to each velocity component a uniform random value in +-this", 0.0,
+                      0.0),
+            boolParam("fixed", "the particles are not moved by the integrator (a rough base, an obstacle)", false),
+            intParam("attempts", "random positions tried per particle before giving up", 100000, 1, 1e9)};
+}
+
+/// The random insertion's region from its keys, checked.
+Region randomRegion(const Params& p)
+{
+    Region region;
+    region.cylinder = p.string("region") == "cylinder";
+    if (region.cylinder) {
+        region.center = p.vector("center");
+        region.radius = p.real("radius");
+        region.zMin = p.real("z_min");
+        region.zMax = p.real("z_max");
+        if (!(region.radius > 0.0)) throw ParamError("radius", "a cylinder region needs radius > 0");
+        if (!(region.zMax > region.zMin)) throw ParamError("z_max", "z_max must be greater than z_min");
+    } else {
+        region.lo = p.vector("min");
+        region.hi = p.vector("max");
+        if (!(region.hi.x > region.lo.x && region.hi.y > region.lo.y && region.hi.z > region.lo.z))
+            throw ParamError("max", "each coordinate of max must be greater than that of min");
+    }
+    return region;
+}
+
+std::unique_ptr<Plugin> makeRandomInsertion(const Params& p, const BuildContext& ctx)
+{
+    const Region region = randomRegion(p);
+    const SizeSpec sizes = sizeSpec(p);
+    const double d = largestDiameter(sizes);
+    if (region.cylinder && d > 2.0 * region.radius)
+        throw ParamError("radius", "the region's diameter " + std::to_string(2.0 * region.radius) +
+                                       " m is smaller than the largest sphere's, " + std::to_string(d) + " m");
+    if (!region.cylinder &&
+        d > std::min({region.hi.x - region.lo.x, region.hi.y - region.lo.y, region.hi.z - region.lo.z}))
+        throw ParamError("max", "the box is narrower than the largest sphere, " + std::to_string(d) + " m");
+    const std::uint16_t m = ctx.material("material", p.string("material"));
+    return std::make_unique<RandomInsertion>(region, sizes, std::size_t(p.integer("count")), m,
+                                             ctx.materials[m].density, p.vector("velocity"), p.real("velocity_spread"),
+                                             p.flag("fixed"), std::uint64_t(p.integer("attempts")), ctx.seed);
+}
+
 } // namespace
 
 void registerInsertion(Registry& r)
 {
     auto& table = r.plugins[PluginKind::Insertion];
-    table.add(
-        {"random",
-         "N particles at random positions without overlap, in a box or an upright (z) cylinder",
-         {intParam("count", "number of particles", std::nullopt, 1, 1e8),
-          stringParam("material", "material of the particles", std::nullopt),
-          stringParam("region", "shape of the region the centres are drawn in", "box", {"box", "cylinder"}),
-          vectorParam("min", "m", "box: lower corner", Vec3{}),
-          vectorParam("max", "m", "box: upper corner", Vec3{}),
-          vectorParam("center", "m", "cylinder: a point of its (vertical) axis; z is ignored", Vec3{}),
-          realParam("radius", "m", "cylinder: radius", 0.0, 0.0),
-          realParam("z_min", "m", "cylinder: bottom", 0.0),
-          realParam("z_max", "m", "cylinder: top", 0.0),
-          stringParam("distribution", "size distribution", "mono",
-                      {"mono", "discrete", "bidisperse", "normal", "lognormal"}),
-          realParam("diameter", "m",
-                    "mono: the diameter; bidisperse: the mean d of d(1 +- spread); normal and "
-                    "lognormal: the mean diameter",
-                    0.0, 0.0),
-          realListParam("diameters", "m", "discrete: the diameters", std::vector<double>{}, 0.0, kInf, true),
-          realListParam("fractions", "-", "discrete: number fraction of each diameter (adding up to 1)",
-                        std::vector<double>{}, 0.0, 1.0),
-          realParam("spread", "-", "bidisperse: relative half-difference s", 0.0, 0.0, 1.0),
-          realParam("sigma", "m", "normal and lognormal: standard deviation of the diameter", 0.0, 0.0),
-          realParam("min_diameter", "m", "normal and lognormal: truncation below", 0.0, 0.0),
-          realParam("max_diameter", "m", "normal and lognormal: truncation above", kInf, 0.0),
-          vectorParam("velocity", "m/s", "initial velocity of every particle", Vec3{}),
-          realParam("velocity_spread", "m/s", "adds to each velocity component a uniform random value in +-this", 0.0,
-                    0.0),
-          boolParam("fixed", "the particles are not moved by the integrator (a rough base, an obstacle)", false),
-          intParam("attempts", "random positions tried per particle before giving up", 100000, 1, 1e9)},
-         [](const Params& p, const BuildContext& ctx) -> std::unique_ptr<Plugin> {
-             Region region;
-             region.cylinder = p.string("region") == "cylinder";
-             if (region.cylinder) {
-                 region.center = p.vector("center");
-                 region.radius = p.real("radius");
-                 region.zMin = p.real("z_min");
-                 region.zMax = p.real("z_max");
-                 if (!(region.radius > 0.0)) throw ParamError("radius", "a cylinder region needs radius > 0");
-                 if (!(region.zMax > region.zMin)) throw ParamError("z_max", "z_max must be greater than z_min");
-             } else {
-                 region.lo = p.vector("min");
-                 region.hi = p.vector("max");
-                 if (!(region.hi.x > region.lo.x && region.hi.y > region.lo.y && region.hi.z > region.lo.z))
-                     throw ParamError("max", "each coordinate of max must be greater than that of min");
-             }
-             const SizeSpec sizes = sizeSpec(p);
-             const double d = largestDiameter(sizes);
-             if (region.cylinder && d > 2.0 * region.radius)
-                 throw ParamError("radius", "the region's diameter " + std::to_string(2.0 * region.radius) +
-                                                " m is smaller than the largest sphere's, " + std::to_string(d) + " m");
-             if (!region.cylinder &&
-                 d > std::min({region.hi.x - region.lo.x, region.hi.y - region.lo.y, region.hi.z - region.lo.z}))
-                 throw ParamError("max", "the box is narrower than the largest sphere, " + std::to_string(d) + " m");
-             const std::uint16_t m = ctx.material("material", p.string("material"));
-             return std::make_unique<RandomInsertion>(
-                 region, sizes, std::size_t(p.integer("count")), m, ctx.materials[m].density, p.vector("velocity"),
-                 p.real("velocity_spread"), p.flag("fixed"), std::uint64_t(p.integer("attempts")), ctx.seed);
-         }});
+    table.add({"random", "N particles at random positions without overlap, in a box or an upright (z) cylinder",
+               randomInsertionParams(), makeRandomInsertion});
     table.add({"particle",
                "one particle with a given position, velocity and spin",
                {vectorParam("position", "m", "centre", std::nullopt),
