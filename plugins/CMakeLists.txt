@@ -1,6 +1,7 @@
 add_library(pellet_plugins
   src/builtin.cpp
   src/checkpoint.cpp
+  src/file_insertion.cpp
   src/gravity.cpp
   src/hdf5_output.cpp
   src/insertion.cpp)

@@ -7,6 +7,9 @@ namespace pellet {
 
 void registerGravity(Registry& r);
 void registerInsertion(Registry& r);
+/// The file insertion's plugin (file_insertion.cpp): the CSV file at path, its particles of one
+/// material.
+std::unique_ptr<Plugin> makeFileInsertion(const std::string& path, std::uint16_t material, double density);
 void registerHdf5Output(Registry& r);
 void registerCheckpoint(Registry& r);
 
