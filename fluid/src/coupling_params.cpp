@@ -216,9 +216,9 @@ std::vector<ParamSpec> axialParams()
                         {"pipe", "none"})};
 }
 
-std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, std::unique_ptr<FluidModel> model)
+/// The fluid region and the cell size, checked against each other.
+void readRegion(const Params& p, CouplingSettings& s)
 {
-    CouplingSettings s;
     if (p.string("region") == "cylinder") {
         s.region.shape = Region::Shape::Cylinder;
         for (const char* key : {"radius", "bottom", "top"})
@@ -248,6 +248,51 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
         std::snprintf(count, sizeof count, "%.3g", cells);
         throw ParamError("cell_size", std::string("would give about ") + count + " cells (limit 5e7)");
     }
+}
+
+/// Which fluid forces the particles feel.
+ForceSwitches readForces(const Params& p)
+{
+    ForceSwitches forces{false, false, false, false};
+    for (const auto& f : p.get<std::vector<std::string>>("forces")) {
+        if (f == "drag")
+            forces.drag = true;
+        else if (f == "pressure_gradient")
+            forces.pressureGradient = true;
+        else if (f == "viscous_stress")
+            forces.viscousStress = true;
+        else if (f == "added_mass")
+            forces.addedMass = true;
+        else
+            throw ParamError("forces",
+                             "unknown force '" + f + "'; allowed: drag, pressure_gradient, viscous_stress, added_mass");
+    }
+    return forces;
+}
+
+/// The fluid's properties and inflow; gravity from [gravity] unless given (and warned about
+/// when it differs).
+FluidProperties readFluid(const Params& p, const BuildContext& ctx)
+{
+    FluidProperties fluid;
+    fluid.density = p.real("density"), fluid.viscosity = p.real("viscosity");
+    fluid.gravity = p.given("gravity") ? p.vector("gravity") : ctx.gravity.value_or(Vec3{});
+    if (p.given("gravity") && ctx.gravity && norm(*ctx.gravity - fluid.gravity) > 1e-12 * norm(fluid.gravity))
+        std::cerr << "warning: [fluid] gravity (" << fluid.gravity.x << ", " << fluid.gravity.y << ", "
+                  << fluid.gravity.z << ") m/s^2 differs from [gravity] acceleration (" << ctx.gravity->x << ", "
+                  << ctx.gravity->y << ", " << ctx.gravity->z
+                  << ") m/s^2: the fluid and the particles feel different gravities; leave [fluid] gravity out to "
+                     "take [gravity]'s\n";
+    fluid.inletVelocity = p.real("inlet_velocity"), fluid.startTime = p.real("start_time"),
+    fluid.rampTime = p.real("ramp_time");
+    if (p.string("model_type") != "A") fluid.formulation = FluidProperties::Formulation::B;
+    return fluid;
+}
+
+std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, std::unique_ptr<FluidModel> model)
+{
+    CouplingSettings s;
+    readRegion(p, s);
     s.voids.scheme = parseVoidScheme(p.string("void_fraction"));
     s.voids.exactDeposit = p.string("deposit") == "exact";
     s.filterLengthGiven = p.given("filter_length");
@@ -266,36 +311,11 @@ std::unique_ptr<Plugin> makeCoupling(const Params& p, const BuildContext& ctx, s
     s.fluctuation.relativeStd = p.real("drag_fluctuation");
     s.fluctuation.timeScale = p.real("drag_fluctuation_time");
     s.fluctuation.seed = ctx.seed ^ 0x6472616766ULL; // its own stream beside the insertions'
-    s.forces = {false, false, false, false};
-    for (const auto& f : p.get<std::vector<std::string>>("forces")) {
-        if (f == "drag")
-            s.forces.drag = true;
-        else if (f == "pressure_gradient")
-            s.forces.pressureGradient = true;
-        else if (f == "viscous_stress")
-            s.forces.viscousStress = true;
-        else if (f == "added_mass")
-            s.forces.addedMass = true;
-        else
-            throw ParamError("forces",
-                             "unknown force '" + f + "'; allowed: drag, pressure_gradient, viscous_stress, added_mass");
-    }
-
-    FluidProperties fluid;
-    fluid.density = p.real("density"), fluid.viscosity = p.real("viscosity");
-    fluid.gravity = p.given("gravity") ? p.vector("gravity") : ctx.gravity.value_or(Vec3{});
-    if (p.given("gravity") && ctx.gravity && norm(*ctx.gravity - fluid.gravity) > 1e-12 * norm(fluid.gravity))
-        std::cerr << "warning: [fluid] gravity (" << fluid.gravity.x << ", " << fluid.gravity.y << ", "
-                  << fluid.gravity.z << ") m/s^2 differs from [gravity] acceleration (" << ctx.gravity->x << ", "
-                  << ctx.gravity->y << ", " << ctx.gravity->z
-                  << ") m/s^2: the fluid and the particles feel different gravities; leave [fluid] gravity out to "
-                     "take [gravity]'s\n";
-    fluid.inletVelocity = p.real("inlet_velocity"), fluid.startTime = p.real("start_time"),
-    fluid.rampTime = p.real("ramp_time");
-    if (p.string("model_type") != "A") fluid.formulation = FluidProperties::Formulation::B;
+    s.forces = readForces(p);
     s.bfull = p.string("model_type") == "Bfull";
-
-    return makeFluidCoupling(std::move(s), fluid, chosenDragLaw(p, ctx), std::move(model));
+    const FluidProperties fluid = readFluid(p, ctx);
+    DragLaw law = chosenDragLaw(p, ctx);
+    return makeFluidCoupling(std::move(s), fluid, std::move(law), std::move(model));
 }
 } // namespace
 
