@@ -104,7 +104,7 @@ void FluidCoupling::addFluidForces(StepView& w)
     if (mSettings.forces.drag)
         setDrag(w);
     else
-        for (std::size_t i = 0; i < n; ++i) noteStrongest(P, i, Vec3{});
+        for (std::size_t i = 0; i < n; ++i) noteStrongest(P, i, Vec3{}, dot(mFluid.gravity, mFluid.gravity));
 }
 
 void FluidCoupling::findStencils(const ParticleStore& P, const std::vector<Vec3>& fluidVelocity)
@@ -169,6 +169,7 @@ void FluidCoupling::setDrag(StepView& w)
     auto& P = w.particles;
     const std::size_t n = P.size();
     const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
+    const double g2 = dot(mFluid.gravity, mFluid.gravity);
     const pellet_drag_batch batch{n,           mEpsP.data(), mRe.data(), mD.data(), mFluid.density, mFluid.viscosity,
                                   mFhat.data()};
     mLaw.evaluate(&batch);
@@ -182,29 +183,30 @@ void FluidCoupling::setDrag(StepView& w)
             mFluctuation ? mFluctuation->target(P.id[i], w.step, w.settings.dt, mD[i], mSlipTarget[i], P.velocity[i])
                          : mSlipTarget[i];
         P.implicitForce.set(i, K, target);
-        noteStrongest(P, i, K * (target - P.velocity[i]));
+        noteStrongest(P, i, K * (target - P.velocity[i]), g2);
     }
 }
 
-void FluidCoupling::noteStrongest(const ParticleStore& P, std::size_t i, const Vec3& drag)
+void FluidCoupling::noteStrongest(const ParticleStore& P, std::size_t i, const Vec3& drag, double g2)
 {
-    const double weight = P.mass[i] * norm(mFluid.gravity);
-    if (!(weight > 0.0)) return; // no gravity: no scale to judge a force by
-    const double ratio = norm(mExplicitForce[i] + drag) / weight;
-    if (ratio <= mStrongest.ratio) return;
-    mStrongest = {ratio, P.id[i], P.position[i], mExplicitForce[i], drag, mEpsP[i]};
+    const double weight2 = P.mass[i] * P.mass[i] * g2;
+    if (!(weight2 > 0.0)) return; // no gravity: no scale to judge a force by
+    const Vec3 f = mExplicitForce[i] + drag;
+    const double ratio2 = dot(f, f) / weight2;
+    if (ratio2 <= mStrongest.ratio2) return;
+    mStrongest = {ratio2, P.id[i], P.position[i], mExplicitForce[i], drag, mEpsP[i]};
 }
 
 std::optional<std::string> FluidCoupling::explainFailure() const
 {
-    if (mStrongest.ratio < kFluidDrivenRatio) return std::nullopt;
+    if (mStrongest.ratio2 < kFluidDrivenRatio * kFluidDrivenRatio) return std::nullopt;
     const StrongestFluidForce& s = mStrongest;
     std::ostringstream m;
     m << std::setprecision(4) << "the fluid drove it: at its last sampling the fluid pushed particle id " << s.id
-      << " at (" << s.position.x << ", " << s.position.y << ", " << s.position.z << ") m with " << s.ratio
-      << " times its weight (drag " << norm(s.drag) << " N, pressure gradient and viscous stress "
-      << norm(s.explicitForce) << " N; void fraction there " << s.voidFraction
-      << ") - a fluid field, not the DEM's time step: a void fraction that jumps between cells "
+      << " at (" << s.position.x << ", " << s.position.y << ", " << s.position.z << ") m (cell "
+      << mGrid->cellAt(s.position) << ") with " << std::sqrt(s.ratio2) << " times its weight (drag " << norm(s.drag)
+      << " N, pressure gradient and viscous stress " << norm(s.explicitForce) << " N; void fraction there "
+      << s.voidFraction << ") - a fluid field, not the DEM's time step: a void fraction that jumps between cells "
       << "and fluid steps (void_fraction = \"cfdem_big_particle\" on short fluid steps; docs/study.md, \"The CFDEM "
       << "mode's fluid step\") or a fluid step too long for the drag (implicit_drag = true)";
     return m.str();

@@ -178,6 +178,7 @@ const std::vector<FluidCoupling::ProbeRow>& FluidCoupling::probeRows()
 
 void FluidCoupling::declareProbes(Probes& p)
 {
+    static_assert(std::size(kPhases) == std::tuple_size_v<decltype(mPhaseSeconds)>);
     mProbes.clear();
     for (const ProbeRow& row : probeRows())
         mProbes.push_back(p.declare({std::string("fluid/") + row.name, row.unit, row.doc}));

@@ -204,7 +204,6 @@ private:
         return std::any_of(f.begin(), f.end(), [](const Vec3& v) { return v.x != 0.0 || v.y != 0.0 || v.z != 0.0; });
     }
 
-    /// The probes the coupling publishes, declared once at set-up (coupling_state.cpp).
     /// A probe the plugin publishes after each fluid step: its name under fluid/, unit, meaning
     /// and value (one table, so that a probe is declared and set in one place).
     struct ProbeRow {
@@ -248,13 +247,14 @@ private:
     std::vector<Vec3> mExplicitForce; ///< this sampling's pressure-gradient and viscous force by index
     /// The largest fluid force relative to a particle's weight at the last sampling.
     struct StrongestFluidForce {
-        double ratio = 0.0;
+        double ratio2 = 0.0; ///< (|force| / weight)^2: no square root per particle and step
         ParticleId id = 0;
         Vec3 position, explicitForce, drag;
         double voidFraction = 1.0;
     };
     StrongestFluidForce mStrongest;
-    void noteStrongest(const ParticleStore& P, std::size_t i, const Vec3& drag);
+    /// g2: |g|^2, once per sampling.
+    void noteStrongest(const ParticleStore& P, std::size_t i, const Vec3& drag, double g2);
     std::optional<DragFluctuation> mFluctuation;
     struct {
         double model = 0, exchange = 0, predictor = 0, pressure = 0, turbulence = 0;

@@ -109,6 +109,7 @@ TEST(Cli, ARunTheFluidBlowsUpSaysSoAndSuggestsNoShorterStep)
     EXPECT_NE(r.out.find("the fluid drove it"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("pressure gradient"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("times its weight"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(cell "), std::string::npos) << r.out; // which cell
     EXPECT_EQ(r.out.find("suggested dt"), std::string::npos) << r.out;
 }
 
