@@ -208,6 +208,223 @@ Scene loadScene(const std::filesystem::path& path, const Registry& registry, con
     return loadSceneText(readTextFile(path, "scene"), path, registry, options);
 }
 
+namespace {
+
+/// A scene's parsed TOML and the file it came from, with the lookups every table reader uses.
+struct SceneSource {
+    const toml::table& root;
+    std::string file;
+
+    /// The table under `key` (an empty one when absent) and where its errors point.
+    std::pair<const toml::table&, Where> table(const std::string& key) const
+    {
+        static const toml::table empty;
+        const toml::table* t = subTable(root, key, file);
+        return {t ? *t : empty, Where{file, "[" + key + "]", t ? t->source() : root.source()}};
+    }
+};
+
+void checkTopLevel(const SceneSource& src)
+{
+    const std::vector<std::string> topLevel = {"scene",    "time",        "neighbors",  "periodic", "contact",
+                                               "material", "interaction", "gravity",    "wall",     "insert",
+                                               "fluid",    "output",      "checkpoint", "stage"};
+    for (const auto& [k, v] : src.root) {
+        const std::string key(k.str());
+        if (std::find(topLevel.begin(), topLevel.end(), key) != topLevel.end()) continue;
+        Where w{src.file, "top level", k.source()};
+        const std::string near = closestMatch(key, topLevel);
+        std::string all;
+        for (const auto& c : topLevel) all += (all.empty() ? "" : ", ") + c;
+        fail(w, k.source(), key,
+             "unknown table" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known: " + all);
+    }
+}
+
+/// [scene]: the name and the seed (returned).
+std::uint64_t readSceneTable(const SceneSource& src, Scene& scene)
+{
+    auto [st, sw] = src.table("scene");
+    const Params sp = checkTable(st, sceneParams(), sw);
+    scene.name = sp.string("name").empty() ? scene.path.stem().string() : sp.string("name");
+    // The default output is NAME.h5 (and NAME.checkpoint.h5): a name no file can have is the
+    // name's fault, not [output]'s.
+    if (const toml::node* n = st.get("name");
+        n && (scene.name.size() > 200 || scene.name.find_first_of("/\\") != std::string::npos))
+        fail(sw, n->source(), "name",
+             "a name of " + std::to_string(scene.name.size()) + " characters" +
+                 (scene.name.find_first_of("/\\") != std::string::npos ? " with a slash" : "") +
+                 " cannot name the default output files: at most 200 characters, no slashes");
+    return std::uint64_t(sp.integer("seed"));
+}
+
+/// [time] and [neighbors]: what the time step and the skin are derived from in prepareScene.
+void readStepping(const SceneSource& src, Scene& scene)
+{
+    auto [tt, tw] = src.table("time");
+    const Params tp = checkTable(tt, timeParams(), tw);
+    scene.requestedDt = optionalReal(tt, "dt", tp);
+    scene.policy.rayleighFraction = tp.real("rayleigh_fraction");
+    scene.policy.stepsPerContact = tp.real("steps_per_contact");
+    scene.policy.impactSpeed = tp.real("impact_speed");
+    scene.acceptLargeDt = tp.flag("accept_large_dt");
+
+    auto [nt, nw] = src.table("neighbors");
+    const Params np = checkTable(nt, neighborParams(), nw);
+    scene.requestedSkin = optionalReal(nt, "skin", np);
+    scene.skinFraction = np.real("skin_fraction");
+    scene.world->settings.reorderInterval = int(np.integer("reorder_interval"));
+}
+
+void readPeriodic(const SceneSource& src, Periodic& periodic)
+{
+    if (!subTable(src.root, "periodic", src.file)) return;
+    auto [pt, pw] = src.table("periodic");
+    const Params pp = checkTable(pt, periodicParams(), pw);
+    periodic.low = pp.vector("min"), periodic.high = pp.vector("max");
+    for (const auto& a : pp.get<std::vector<std::string>>("axes")) {
+        if (a != "x" && a != "y" && a != "z")
+            fail(pw, pt.get("axes")->source(), "axes", "unknown axis '" + a + "'; allowed: x, y, z");
+        const int k = a[0] - 'x';
+        periodic.axis[std::size_t(k)] = true;
+        if (!(periodic.high[k] > periodic.low[k]))
+            fail(pw, pt.get("max")->source(), "max", "max must exceed min along the periodic axis " + a);
+    }
+}
+
+void readMaterials(const SceneSource& src, MaterialTable& materials)
+{
+    const auto tables = tableArray(src.root, "material", src.file);
+    if (tables.empty())
+        fail(Where{src.file, "[[material]]", src.root.source()}, src.root.source(), "",
+             "a scene needs at least one [[material]]");
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+        Where w{src.file, "[[material]] #" + std::to_string(k + 1), tables[k]->source()};
+        const Params p = checkTable(*tables[k], materialParams(), w);
+        if (materials.find(p.string("name")))
+            fail(w, tables[k]->get("name")->source(), "name", "material '" + p.string("name") + "' is defined twice");
+        materials.add({p.string("name"), p.real("youngs_modulus"), p.real("poisson_ratio"), p.real("density")});
+    }
+}
+
+/// [[interaction]]: each pair's coefficients; returns which pairs the scene defines
+/// (materials x materials), which prepareScene checks against the pairs that can meet.
+std::vector<bool> readInteractions(const SceneSource& src, MaterialTable& materials)
+{
+    const std::size_t nm = materials.size();
+    std::vector<bool> defined(nm * nm, false);
+    const auto tables = tableArray(src.root, "interaction", src.file);
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+        const toml::table& t = *tables[k];
+        Where w{src.file, "[[interaction]] #" + std::to_string(k + 1), t.source()};
+        const Params p = checkTable(t, interactionParams(), w);
+        const auto& names = p.get<std::vector<std::string>>("materials");
+        const toml::node* at = t.get("materials");
+        if (names.size() != 2) fail(w, at->source(), "materials", "expected two material names");
+        std::uint16_t ab[2];
+        for (int m = 0; m < 2; ++m) {
+            auto idx = materials.find(names[std::size_t(m)]);
+            if (!idx)
+                fail(w, at->source(), "materials",
+                     "unknown material '" + names[std::size_t(m)] + "'; defined: " + materials.names());
+            ab[m] = *idx;
+        }
+        if (defined[ab[0] * nm + ab[1]]) fail(w, at->source(), "materials", "this pair already has an interaction");
+        defined[ab[0] * nm + ab[1]] = defined[ab[1] * nm + ab[0]] = true;
+        materials.setInteraction(ab[0], ab[1], {p.real("restitution"), p.real("friction"), p.real("rolling_friction")});
+    }
+    return defined;
+}
+
+/// The output path: --out, else [output] file, else <name>.h5 in the current folder.
+void resolveOutputPath(const SceneSource& src, const LoadOptions& options, Scene& scene)
+{
+    const toml::table* outTable = subTable(src.root, "output", src.file);
+    scene.hasOutput = outTable != nullptr;
+    scene.outputPath = scene.name + ".h5";
+    if (outTable)
+        if (auto f = outTable->get("file");
+            f && f->value_exact<std::string>() && !f->value_exact<std::string>()->empty())
+            scene.outputPath = *f->value_exact<std::string>();
+    if (options.outputPath) scene.outputPath = *options.outputPath;
+    if ((scene.hasOutput || options.outputPath) && std::filesystem::is_directory(scene.outputPath))
+        throw SceneError(src.file + ": the output " + scene.outputPath.string() + " is a folder (" +
+                         (options.outputPath ? "--out" : "[output] file") + "); name a file, e.g. " +
+                         (scene.outputPath / (scene.name + ".h5")).string());
+}
+
+/// [contact] and [[wall]].
+void readContactAndWalls(const SceneSource& src, const Registry& registry, const BuildContext& ctx, World& world)
+{
+    auto [ct, cw] = src.table("contact");
+    world.contactModel = *build(ct, registry.contactLaws, "hertz_mindlin", cw, ctx, "law");
+    const auto walls = tableArray(src.root, "wall", src.file);
+    for (std::size_t k = 0; k < walls.size(); ++k) {
+        Where w{src.file, "[[wall]] #" + std::to_string(k + 1), walls[k]->source()};
+        world.walls.push_back(build(*walls[k], registry.walls, "", w, ctx));
+    }
+}
+
+/// The plugins, in the order of their kinds: insertion, body forces, fluid, output, checkpoint.
+void addPlugins(const SceneSource& src, const Registry& registry, BuildContext& ctx, Scene& scene)
+{
+    World& world = *scene.world;
+    const std::uint64_t seed = ctx.seed;
+    auto addPlugin = [&](PluginKind kind, const toml::table& t, const std::string& label, const std::string& fallback,
+                         const std::string& typeKey = "type") {
+        Where w{src.file, label, t.source()};
+        auto it = registry.plugins.find(kind);
+        static const FactoryTable<Plugin> none;
+        world.plugins.push_back(build(t, it == registry.plugins.end() ? none : it->second, fallback, w, ctx, typeKey));
+        scene.pluginKinds.push_back(kind);
+    };
+    const auto inserts = tableArray(src.root, "insert", src.file);
+    for (std::size_t k = 0; k < inserts.size(); ++k) {
+        ctx.seed = seed + 1000003ULL * k; // each insertion its own stream
+        addPlugin(PluginKind::Insertion, *inserts[k], "[[insert]] #" + std::to_string(k + 1), "");
+    }
+    ctx.seed = seed; // the later plugins derive their streams from the scene's seed
+    if (const toml::table* g = subTable(src.root, "gravity", src.file)) {
+        addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
+        ctx.gravity = world.plugins.back()->uniformAcceleration();
+    }
+    if (const toml::table* f = subTable(src.root, "fluid", src.file))
+        addPlugin(PluginKind::Fluid, *f, "[fluid]", "", "model");
+    if (const toml::table* o = subTable(src.root, "output", src.file))
+        addPlugin(PluginKind::Output, *o, "[output]", "hdf5");
+    if (const toml::table* c = subTable(src.root, "checkpoint", src.file))
+        addPlugin(PluginKind::Checkpoint, *c, "[checkpoint]", "hdf5");
+}
+
+std::vector<Stage> readStages(const SceneSource& src, std::size_t wallCount)
+{
+    const auto tables = tableArray(src.root, "stage", src.file);
+    if (tables.empty())
+        fail(Where{src.file, "[[stage]]", src.root.source()}, src.root.source(), "",
+             "a scene needs at least one [[stage]] (with a duration)");
+    std::vector<Stage> stages;
+    for (std::size_t k = 0; k < tables.size(); ++k) {
+        Where w{src.file, "[[stage]] #" + std::to_string(k + 1), tables[k]->source()};
+        const Params p = checkTable(*tables[k], stageParams(), w);
+        Stage s;
+        s.name = p.string("name");
+        s.duration = p.real("duration");
+        s.kineticEnergyBelow = optionalReal(*tables[k], "until_kinetic_energy_below", p);
+        s.minDuration = p.real("min_duration");
+        s.checkInterval = std::uint64_t(p.integer("check_interval"));
+        s.movingWall = int(p.integer("moving_wall"));
+        s.wallVelocity = p.vector("wall_velocity");
+        if (s.movingWall >= int(wallCount))
+            fail(w, tables[k]->get("moving_wall")->source(), "moving_wall",
+                 "there is no wall " + std::to_string(s.movingWall) + " (the scene has " + std::to_string(wallCount) +
+                     ", counted from 0)");
+        stages.push_back(s);
+    }
+    return stages;
+}
+
+} // namespace
+
 Scene loadSceneText(std::string text, const std::filesystem::path& path, const Registry& registry,
                     const LoadOptions& options)
 {
@@ -223,186 +440,21 @@ Scene loadSceneText(std::string text, const std::filesystem::path& path, const R
             scene.text += "# " + key + " = " + value + "\n";
         }
     }
+    const SceneSource src{root, file};
+    checkTopLevel(src);
 
-    const std::vector<std::string> topLevel = {"scene",    "time",        "neighbors",  "periodic", "contact",
-                                               "material", "interaction", "gravity",    "wall",     "insert",
-                                               "fluid",    "output",      "checkpoint", "stage"};
-    for (const auto& [k, v] : root) {
-        const std::string key(k.str());
-        if (std::find(topLevel.begin(), topLevel.end(), key) != topLevel.end()) continue;
-        Where w{file, "top level", k.source()};
-        const std::string near = closestMatch(key, topLevel);
-        std::string all;
-        for (const auto& c : topLevel) all += (all.empty() ? "" : ", ") + c;
-        fail(w, k.source(), key,
-             "unknown table" + (near.empty() ? "" : " (did you mean '" + near + "'?)") + "; known: " + all);
-    }
-
-    auto& world = *(scene.world = std::make_unique<World>());
-    const toml::table empty;
-    auto table = [&](const std::string& key) {
-        const toml::table* t = subTable(root, key, file);
-        return std::pair<const toml::table&, Where>(t ? *t : empty,
-                                                    Where{file, "[" + key + "]", t ? t->source() : root.source()});
-    };
-
-    // [scene]
-    auto [st, sw] = table("scene");
-    const Params sp = checkTable(st, sceneParams(), sw);
-    scene.name = sp.string("name").empty() ? path.stem().string() : sp.string("name");
-    // The default output is NAME.h5 (and NAME.checkpoint.h5): a name no file can have is the
-    // name's fault, not [output]'s.
-    if (const toml::node* n = st.get("name");
-        n && (scene.name.size() > 200 || scene.name.find_first_of("/\\") != std::string::npos))
-        fail(sw, n->source(), "name",
-             "a name of " + std::to_string(scene.name.size()) + " characters" +
-                 (scene.name.find_first_of("/\\") != std::string::npos ? " with a slash" : "") +
-                 " cannot name the default output files: at most 200 characters, no slashes");
-    const auto seed = std::uint64_t(sp.integer("seed"));
-
-    // [time]
-    auto [tt, tw] = table("time");
-    const Params tp = checkTable(tt, timeParams(), tw);
-    scene.requestedDt = optionalReal(tt, "dt", tp);
-    scene.policy.rayleighFraction = tp.real("rayleigh_fraction");
-    scene.policy.stepsPerContact = tp.real("steps_per_contact");
-    scene.policy.impactSpeed = tp.real("impact_speed");
-    scene.acceptLargeDt = tp.flag("accept_large_dt");
-
-    // [neighbors]
-    auto [nt, nw] = table("neighbors");
-    const Params np = checkTable(nt, neighborParams(), nw);
-    scene.requestedSkin = optionalReal(nt, "skin", np);
-    scene.skinFraction = np.real("skin_fraction");
-    world.settings.reorderInterval = int(np.integer("reorder_interval"));
-
-    // [periodic]
-    if (subTable(root, "periodic", file)) {
-        auto [pt, pw] = table("periodic");
-        const Params pp = checkTable(pt, periodicParams(), pw);
-        Periodic& periodic = world.settings.periodic;
-        periodic.low = pp.vector("min"), periodic.high = pp.vector("max");
-        for (const auto& a : pp.get<std::vector<std::string>>("axes")) {
-            if (a != "x" && a != "y" && a != "z")
-                fail(pw, pt.get("axes")->source(), "axes", "unknown axis '" + a + "'; allowed: x, y, z");
-            const int k = a[0] - 'x';
-            periodic.axis[std::size_t(k)] = true;
-            if (!(periodic.high[k] > periodic.low[k]))
-                fail(pw, pt.get("max")->source(), "max", "max must exceed min along the periodic axis " + a);
-        }
-    }
-
-    // [[material]]
-    const auto materials = tableArray(root, "material", file);
-    if (materials.empty())
-        fail(Where{file, "[[material]]", root.source()}, root.source(), "", "a scene needs at least one [[material]]");
-    for (std::size_t k = 0; k < materials.size(); ++k) {
-        Where w{file, "[[material]] #" + std::to_string(k + 1), materials[k]->source()};
-        const Params p = checkTable(*materials[k], materialParams(), w);
-        if (world.materials.find(p.string("name")))
-            fail(w, materials[k]->get("name")->source(), "name",
-                 "material '" + p.string("name") + "' is defined twice");
-        world.materials.add({p.string("name"), p.real("youngs_modulus"), p.real("poisson_ratio"), p.real("density")});
-    }
-
-    // [[interaction]]
-    const std::size_t nm = world.materials.size();
-    std::vector<bool> defined(nm * nm, false);
-    for (std::size_t k = 0; k < tableArray(root, "interaction", file).size(); ++k) {
-        const toml::table& t = *tableArray(root, "interaction", file)[k];
-        Where w{file, "[[interaction]] #" + std::to_string(k + 1), t.source()};
-        const Params p = checkTable(t, interactionParams(), w);
-        const auto& names = p.get<std::vector<std::string>>("materials");
-        const toml::node* at = t.get("materials");
-        if (names.size() != 2) fail(w, at->source(), "materials", "expected two material names");
-        std::uint16_t ab[2];
-        for (int m = 0; m < 2; ++m) {
-            auto idx = world.materials.find(names[std::size_t(m)]);
-            if (!idx)
-                fail(w, at->source(), "materials",
-                     "unknown material '" + names[std::size_t(m)] + "'; defined: " + world.materials.names());
-            ab[m] = *idx;
-        }
-        if (defined[ab[0] * nm + ab[1]]) fail(w, at->source(), "materials", "this pair already has an interaction");
-        defined[ab[0] * nm + ab[1]] = defined[ab[1] * nm + ab[0]] = true;
-        world.materials.setInteraction(ab[0], ab[1],
-                                       {p.real("restitution"), p.real("friction"), p.real("rolling_friction")});
-    }
-    scene.interactionDefined = defined;
-
-    // Output path: --out, else [output] file, else <name>.h5 in the current folder.
-    const toml::table* outTable = subTable(root, "output", file);
-    scene.hasOutput = outTable != nullptr;
-    scene.outputPath = scene.name + ".h5";
-    if (outTable)
-        if (auto f = outTable->get("file");
-            f && f->value_exact<std::string>() && !f->value_exact<std::string>()->empty())
-            scene.outputPath = *f->value_exact<std::string>();
-    if (options.outputPath) scene.outputPath = *options.outputPath;
-    if ((scene.hasOutput || options.outputPath) && std::filesystem::is_directory(scene.outputPath))
-        throw SceneError(file + ": the output " + scene.outputPath.string() + " is a folder (" +
-                         (options.outputPath ? "--out" : "[output] file") + "); name a file, e.g. " +
-                         (scene.outputPath / (scene.name + ".h5")).string());
+    World& world = *(scene.world = std::make_unique<World>());
+    const std::uint64_t seed = readSceneTable(src, scene);
+    readStepping(src, scene);
+    readPeriodic(src, world.settings.periodic);
+    readMaterials(src, world.materials);
+    scene.interactionDefined = readInteractions(src, world.materials);
+    resolveOutputPath(src, options, scene);
 
     BuildContext ctx{world.materials, path.parent_path(), scene.outputPath, seed, scene.text, std::nullopt};
-
-    // [contact]
-    auto [ct, cw] = table("contact");
-    world.contactModel = *build(ct, registry.contactLaws, "hertz_mindlin", cw, ctx, "law");
-
-    // [[wall]]
-    const auto walls = tableArray(root, "wall", file);
-    for (std::size_t k = 0; k < walls.size(); ++k) {
-        Where w{file, "[[wall]] #" + std::to_string(k + 1), walls[k]->source()};
-        world.walls.push_back(build(*walls[k], registry.walls, "", w, ctx));
-    }
-
-    // Plugins, in the order of their kinds: insertion, body forces, output, checkpoint.
-    auto addPlugin = [&](PluginKind kind, const toml::table& t, const std::string& label, const std::string& fallback,
-                         const std::string& typeKey = "type") {
-        Where w{file, label, t.source()};
-        auto it = registry.plugins.find(kind);
-        static const FactoryTable<Plugin> none;
-        world.plugins.push_back(build(t, it == registry.plugins.end() ? none : it->second, fallback, w, ctx, typeKey));
-        scene.pluginKinds.push_back(kind);
-    };
-    const auto inserts = tableArray(root, "insert", file);
-    for (std::size_t k = 0; k < inserts.size(); ++k) {
-        ctx.seed = seed + 1000003ULL * k; // each insertion its own stream
-        addPlugin(PluginKind::Insertion, *inserts[k], "[[insert]] #" + std::to_string(k + 1), "");
-    }
-    ctx.seed = seed; // the later plugins derive their streams from the scene's seed
-    if (const toml::table* g = subTable(root, "gravity", file)) {
-        addPlugin(PluginKind::BodyForce, *g, "[gravity]", "gravity");
-        ctx.gravity = world.plugins.back()->uniformAcceleration();
-    }
-    if (const toml::table* f = subTable(root, "fluid", file)) addPlugin(PluginKind::Fluid, *f, "[fluid]", "", "model");
-    if (outTable) addPlugin(PluginKind::Output, *outTable, "[output]", "hdf5");
-    if (const toml::table* c = subTable(root, "checkpoint", file))
-        addPlugin(PluginKind::Checkpoint, *c, "[checkpoint]", "hdf5");
-
-    // [[stage]]
-    const auto stages = tableArray(root, "stage", file);
-    if (stages.empty())
-        fail(Where{file, "[[stage]]", root.source()}, root.source(), "",
-             "a scene needs at least one [[stage]] (with a duration)");
-    for (std::size_t k = 0; k < stages.size(); ++k) {
-        Where w{file, "[[stage]] #" + std::to_string(k + 1), stages[k]->source()};
-        const Params p = checkTable(*stages[k], stageParams(), w);
-        Stage s;
-        s.name = p.string("name");
-        s.duration = p.real("duration");
-        s.kineticEnergyBelow = optionalReal(*stages[k], "until_kinetic_energy_below", p);
-        s.minDuration = p.real("min_duration");
-        s.checkInterval = std::uint64_t(p.integer("check_interval"));
-        s.movingWall = int(p.integer("moving_wall"));
-        s.wallVelocity = p.vector("wall_velocity");
-        if (s.movingWall >= int(world.walls.size()))
-            fail(w, stages[k]->get("moving_wall")->source(), "moving_wall",
-                 "there is no wall " + std::to_string(s.movingWall) + " (the scene has " +
-                     std::to_string(world.walls.size()) + ", counted from 0)");
-        scene.stages.push_back(s);
-    }
+    readContactAndWalls(src, registry, ctx, world);
+    addPlugins(src, registry, ctx, scene);
+    scene.stages = readStages(src, world.walls.size());
     return scene;
 }
 
