@@ -66,10 +66,12 @@ DragLaw chosenDragLaw(const Params& p, const BuildContext& ctx)
     return law;
 }
 
-std::vector<ParamSpec> couplingParams()
+namespace {
+
+/// The fluid and its inflow.
+std::vector<ParamSpec> fluidParams()
 {
-    std::vector<std::string> laws = dragLawNames();
-    std::vector<ParamSpec> specs{
+    return {
         realParam("density", "kg/m^3", "fluid density", 1000.0, 0.0, 1e5, true),
         realParam("viscosity", "Pa s", "fluid dynamic viscosity", 1e-3, 0.0, 1e3, true),
         optional(vectorParam("gravity", "m/s^2",
@@ -80,6 +82,13 @@ std::vector<ParamSpec> couplingParams()
                   100.0),
         realParam("start_time", "s", "the inflow is zero until this time", 0.0, 0.0),
         realParam("ramp_time", "s", "then rises linearly to inlet_velocity over this time", 0.8, 0.0),
+    };
+}
+
+/// The region and its cells.
+std::vector<ParamSpec> regionParams()
+{
+    return {
         stringParam("region", "shape of the fluid region, axis along z", "cylinder", {"cylinder", "box"}),
         vectorParam("center", "m", "cylinder: a point on the axis (its z is ignored)", Vec3{}),
         optional(realParam("radius", "m", "cylinder: radius of the fluid region (the pipe's inner radius)",
@@ -89,6 +98,13 @@ std::vector<ParamSpec> couplingParams()
         optional(realParam("bottom", "m", "cylinder: z of the inlet", std::nullopt)),
         optional(realParam("top", "m", "cylinder: z of the outlet", std::nullopt)),
         realParam("cell_size", "m", "edge of the cubic cells (typically d/3 to d/2)", std::nullopt, 0.0, 1e3, true),
+    };
+}
+
+/// How the particles' volume becomes a void fraction.
+std::vector<ParamSpec> voidFractionParams()
+{
+    return {
         stringParam("void_fraction", "void-fraction scheme (docs/fluid.md)", "diffusion", voidSchemeNames()),
         stringParam("deposit",
                     "diffusion: how each sphere is put on the cells before the filter: \"exact\" "
@@ -114,7 +130,14 @@ std::vector<ParamSpec> couplingParams()
                   "void fractions below this are clipped, with a warning; the volume taken out is the probe "
                   "fluid/dropped_volume (CFDEM's alphaMin)",
                   0.1, 0.0, 0.9, true),
-        stringParam("drag", "built-in drag law", "gidaspow", laws),
+    };
+}
+
+/// The drag and how the two phases exchange it.
+std::vector<ParamSpec> exchangeParams()
+{
+    return {
+        stringParam("drag", "built-in drag law", "gidaspow", dragLawNames()),
         stringParam("drag_library", "a shared library with a user's drag law (overrides drag; docs/fluid.md)", ""),
         intParam("coupling_interval", "DEM steps per fluid step", 50, 1, 100000),
         stringParam("model_type",
@@ -153,7 +176,15 @@ std::vector<ParamSpec> couplingParams()
                   1.0, 0.01, 100.0, true),
         realParam("added_mass_coefficient", "-", "C_a of the added mass C_a rho_f V_p", 0.5, 0.0, 10.0),
     };
-    for (ParamSpec& c : dragConstantParams()) specs.push_back(std::move(c));
+}
+
+} // namespace
+
+std::vector<ParamSpec> couplingParams()
+{
+    std::vector<ParamSpec> specs;
+    for (auto group : {fluidParams, regionParams, voidFractionParams, exchangeParams, dragConstantParams})
+        for (ParamSpec& c : group()) specs.push_back(std::move(c));
     return specs;
 }
 
