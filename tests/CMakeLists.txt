@@ -81,7 +81,7 @@ pellet_test(test_fluid
 target_link_libraries(test_fluid PRIVATE pellet_fluid)
 target_include_directories(test_fluid PRIVATE ${PROJECT_SOURCE_DIR}/fluid/src)
 # Coupled runs of seconds of simulated time: label long (not in the sanitizer build).
-add_executable(test_fluid_long fluid/test_coupling.cpp fluid/test_volume_averaged.cpp)
+add_executable(test_fluid_long fluid/test_coupling.cpp fluid/test_study_scenes.cpp fluid/test_volume_averaged.cpp)
 target_link_libraries(test_fluid_long PRIVATE pellet_fluid_cases pellet_scenarios pellet_fluid pellet_test_support hdf5::hdf5 GTest::gtest_main pellet_warnings)
 gtest_discover_tests(test_fluid_long DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
 target_compile_definitions(test_fluid PRIVATE PELLET_BAD_DRAG_VERSION="$<TARGET_FILE:bad_drag_version>"
