@@ -25,6 +25,7 @@ add_library(pellet_fluid STATIC
   src/pressure.cpp
   src/multigrid.cpp
   src/void_fraction.cpp
+  src/void_fraction_filter.cpp
   src/cfdem_schemes.cpp
   src/coupling_params.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)
