@@ -7,3 +7,9 @@ target_link_libraries(pellet_analysis PUBLIC pellet::engine PRIVATE pellet::plug
 add_subdirectory(verification)
 add_subdirectory(bench)
 add_subdirectory(fluid)
+
+# pellet-analyze, which `pellet analyze` runs: it sits beside pellet (with the plot script).
+add_executable(pellet-analyze cli/main.cpp cli/analyze.cpp)
+target_link_libraries(pellet-analyze PRIVATE pellet_analysis pellet_scenarios CLI11::CLI11 pellet_warnings)
+set_target_properties(pellet-analyze PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/scenarios)
+install(TARGETS pellet-analyze RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

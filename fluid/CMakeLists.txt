@@ -2,7 +2,7 @@
 # Boost by hand, TBB found before, module mode through Debian's FindOpenVDB).
 list(APPEND CMAKE_MODULE_PATH /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/cmake/OpenVDB)
 find_package(OpenVDB 10 REQUIRED)
-find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS arkode nvecserial sunlinsolpcg sunlinsolspgmr sunlinsolband
+find_package(SUNDIALS 6.4 CONFIG REQUIRED COMPONENTS arkode nvecserial sunlinsolspgmr sunlinsolband
              sunmatrixband)
 
 add_library(pellet_fluid STATIC
@@ -35,7 +35,7 @@ add_library(pellet::fluid ALIAS pellet_fluid)
 set_source_files_properties(src/filter_modes.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE
                                                           COMPILE_OPTIONS "-march=x86-64")
 target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE Eigen3::Eigen OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial SUNDIALS::sunlinsolpcg
+target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE Eigen3::Eigen OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial
                                                      SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolband SUNDIALS::sunmatrixband ${CMAKE_DL_LIBS} pellet_warnings)
 
 # The drag-law ABI, exported for user libraries built out of tree (plugins/example_drag).

@@ -3,8 +3,9 @@ add_library(pellet::scenarios ALIAS pellet_scenarios)
 target_include_directories(pellet_scenarios PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>)
 target_link_libraries(pellet_scenarios PUBLIC pellet::plugins pellet::fluid PRIVATE tomlplusplus::tomlplusplus pellet_warnings)
 
-add_executable(pellet src/main.cpp src/info.cpp src/analyze.cpp src/sweep.cpp src/sweep_case.cpp)
-target_link_libraries(pellet PRIVATE pellet_scenarios pellet_analysis CLI11::CLI11 tomlplusplus::tomlplusplus hdf5::hdf5 pellet_warnings)
+add_executable(pellet src/main.cpp src/info.cpp src/sweep.cpp src/sweep_case.cpp)
+target_link_libraries(pellet PRIVATE pellet_scenarios CLI11::CLI11 tomlplusplus::tomlplusplus hdf5::hdf5 pellet_warnings)
+add_dependencies(pellet pellet-analyze) # `pellet analyze` runs it
 
 # `mpirun -np K pellet sweep ...` spreads a sweep's cases over ranks; without MPI pellet still
 # sweeps with --jobs on one machine.

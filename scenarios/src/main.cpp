@@ -2,7 +2,6 @@
 // nothing written), 3 the run failed (diagnosis printed, output left as *.partial),
 // 130 interrupted, 1 any other error.
 
-#include "analyze.hpp"
 #include "duration.hpp"
 #include "info.hpp"
 #include "json.hpp"
@@ -11,7 +10,6 @@
 #include "sweep_plan.hpp"
 #include "table_check.hpp"
 
-#include "pellet/analysis/output_file.hpp"
 #include "pellet/fluid/drag.hpp"
 
 #include "pellet/plugins/builtin.hpp"
@@ -22,10 +20,14 @@
 #include <tbb/info.h>
 
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -272,6 +274,24 @@ int run(const std::string& path, const std::string& out, const std::string& rest
     return 1;
 }
 
+/// `pellet analyze ARGS` becomes pellet-analyze ARGS (the analyses are their own program, so
+/// that the engine's command does not depend on them); returns only if it cannot be run.
+int runAnalyzer(const std::vector<std::string>& args)
+{
+    std::error_code ec;
+    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const auto analyzer = (ec ? std::filesystem::path(".") : self.parent_path()) / "pellet-analyze";
+    std::vector<std::string> words{analyzer.string()};
+    words.insert(words.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (auto& w : words) argv.push_back(w.data());
+    argv.push_back(nullptr);
+    execv(analyzer.c_str(), argv.data());
+    std::cerr << "error: cannot run " << analyzer.string() << " (" << std::strerror(errno)
+              << "), which `pellet analyze` runs: build the target pellet-analyze or install pellet\n";
+    return 1;
+}
+
 } // namespace
 
 namespace {
@@ -285,9 +305,7 @@ struct CommandLine {
     std::uint64_t steps = 0;
     int repeat = 1;
     std::string benchOutput;
-    std::string heightDefinition = "top_fraction:0.05";
-    double window = 2.0, gravity = 9.81, fluidDensity = 0.0, shellTolerance = 0.0;
-    bool plots = false, noPlots = false;
+    bool noPlots = false;
     cli::SweepOptions sweep;
     CLI::App *run = nullptr, *check = nullptr, *bench = nullptr, *analyze = nullptr, *sweepCmd = nullptr,
              *info = nullptr;
@@ -329,16 +347,9 @@ void declareRunCheckBench(CLI::App& app, CommandLine& c)
 
 void declareAnalyzeSweepInfo(CLI::App& app, CommandLine& c)
 {
+    // pellet-analyze, beside this executable, parses and checks the options (its --help lists them).
     c.analyze = app.add_subcommand("analyze", "bed height and wall loads of an output (docs/analysis.md)");
-    c.analyze->add_option("output", c.scene, "a pellet output file (HDF5)")->required();
-    c.analyze->add_option("--window", c.window, "average over the last this many seconds [s]");
-    c.analyze->add_option("--height", c.heightDefinition, "bed height: max_top, top_fraction:F or quantile:Q");
-    c.analyze->add_option("--gravity", c.gravity, "|g| for the weight of the bed [m/s^2]");
-    c.analyze
-        ->add_option("--fluid-density", c.fluidDensity, "for the buoyant weight of the bed [kg/m^3] (default 0: dry)")
-        ->check(CLI::Range(0.0, 1e5));
-    c.analyze->add_option("--shell-tolerance", c.shellTolerance, "shell layer half-width [m] (default: d/4)");
-    c.analyze->add_flag("--plots", c.plots, "also write the pictures (PNG, matplotlib)");
+    c.analyze->prefix_command()->allow_extras()->set_help_flag();
     c.sweepCmd = app.add_subcommand("sweep", "run every case of a sweep file, resumable (docs/sweeps.md)");
     c.sweepCmd->add_option("sweep", c.sweep.file, "sweep file (TOML)")->required();
     c.sweepCmd->add_option("--out", c.sweep.out, "the sweep's folder: a folder per case, results.csv")->required();
@@ -365,9 +376,7 @@ int dispatch(CommandLine& c)
     tbb::global_control limit(tbb::global_control::max_allowed_parallelism, c.threads);
     if (*c.check) return check(c.scene, overridesOf(c.sets));
     if (*c.bench) return bench(c.scene, c.threads, c.steps, c.repeat, c.benchOutput, overridesOf(c.sets));
-    if (*c.analyze)
-        return cli::analyze(
-            {c.scene, c.window, c.heightDefinition, c.gravity, c.fluidDensity, c.shellTolerance, c.plots});
+    if (*c.analyze) return runAnalyzer(c.analyze->remaining());
     return run(c.scene, c.out, c.restart, c.quiet, c.log, c.threads, overridesOf(c.sets));
 }
 
@@ -397,9 +406,6 @@ int main(int argc, char** argv)
     try {
         return dispatch(c);
     } catch (const SceneError& e) {
-        std::cerr << "error: " << e.what() << std::endl;
-        return kExitBadInput;
-    } catch (const pellet::analysis::AnalysisError& e) {
         std::cerr << "error: " << e.what() << std::endl;
         return kExitBadInput;
     } catch (const SetupError& e) {

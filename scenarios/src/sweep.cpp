@@ -1,6 +1,5 @@
 #include "sweep.hpp"
 
-#include "analyze.hpp"
 #include "duration.hpp"
 #include "session.hpp"
 #include "sweep_case.hpp"

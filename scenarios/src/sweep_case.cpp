@@ -1,6 +1,6 @@
 #include "sweep_case.hpp"
 
-#include "analyze.hpp"
+#include "summary_columns.hpp"
 #include "overrides.hpp"
 #include "table_check.hpp"
 #include "write_whole.hpp"

@@ -1,20 +1,11 @@
 #pragma once
-// `pellet analyze`: the analyses of one output, printed and written next to it (docs/analysis.md).
+// The one-row summary of `pellet analyze` (OUTPUT.analysis.csv), which a sweep's results.csv
+// repeats per case: the contract between the analysis and the sweeps.
 
 #include <string>
 #include <vector>
 
 namespace pellet::cli {
-
-struct AnalyzeOptions {
-    std::string path;    ///< a complete pellet output (HDF5)
-    double window = 2.0; ///< average over the last this many seconds [s]
-    std::string heightDefinition = "top_fraction:0.05";
-    double gravity = 9.81;       ///< |g| for the weight of the bed [m/s^2]
-    double fluidDensity = 0.0;   ///< for the buoyant weight [kg/m^3]
-    double shellTolerance = 0.0; ///< shell layer half-width [m]; 0: d/4
-    bool plots = false;          ///< also write the pictures
-};
 
 /// The columns of an analysis's one-row summary (OUTPUT.analysis.csv and the JSON's "summary";
 /// a sweep's results.csv): H and H_std the bed height's mean and std over the window [m],
@@ -28,9 +19,5 @@ inline const std::vector<std::string>& summaryColumns()
                                                   "chi",  "regime", "psi6",           "shell_six"};
     return columns;
 }
-
-/// Writes OUTPUT.analysis.json, OUTPUT.analysis.md and OUTPUT.analysis.csv (and the pictures with `plots`); returns
-/// the exit code. Throws pellet::analysis::AnalysisError for a file that is not a whole output.
-int analyze(const AnalyzeOptions& options);
 
 } // namespace pellet::cli

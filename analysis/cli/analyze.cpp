@@ -1,4 +1,5 @@
 #include "analyze.hpp"
+#include "summary_columns.hpp"
 
 #include "json.hpp"
 #include "write_whole.hpp"
