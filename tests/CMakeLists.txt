@@ -69,7 +69,8 @@ endif()
 # are tested directly.
 add_library(bad_drag_version MODULE fluid/bad_drag_version.c)
 add_library(bad_drag_nosymbol MODULE fluid/bad_drag_nosymbol.c)
-foreach(lib bad_drag_version bad_drag_nosymbol)
+add_library(version1_drag MODULE fluid/version1_drag.c)
+foreach(lib bad_drag_version bad_drag_nosymbol version1_drag)
   target_include_directories(${lib} PRIVATE ${PROJECT_SOURCE_DIR}/fluid/include)
 endforeach()
 pellet_test(test_fluid
@@ -85,8 +86,9 @@ add_executable(test_fluid_long fluid/test_coupling.cpp fluid/test_study_scenes.c
 target_link_libraries(test_fluid_long PRIVATE pellet_fluid_cases pellet_scenarios pellet_fluid pellet_test_support hdf5::hdf5 GTest::gtest_main pellet_warnings)
 gtest_discover_tests(test_fluid_long DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800 LABELS long)
 target_compile_definitions(test_fluid PRIVATE PELLET_BAD_DRAG_VERSION="$<TARGET_FILE:bad_drag_version>"
-                                              PELLET_BAD_DRAG_NOSYMBOL="$<TARGET_FILE:bad_drag_nosymbol>")
-add_dependencies(test_fluid bad_drag_version bad_drag_nosymbol)
+                                              PELLET_BAD_DRAG_NOSYMBOL="$<TARGET_FILE:bad_drag_nosymbol>"
+                                              PELLET_VERSION1_DRAG="$<TARGET_FILE:version1_drag>")
+add_dependencies(test_fluid bad_drag_version bad_drag_nosymbol version1_drag)
 # The out-of-tree drag library: install, build plugins/example_drag against the package, load it.
 add_executable(test_example_drag fluid/test_example_drag.cpp)
 target_link_libraries(test_example_drag PRIVATE pellet_scenarios pellet_fluid GTest::gtest_main pellet_warnings)

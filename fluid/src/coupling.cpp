@@ -170,8 +170,8 @@ void FluidCoupling::setDrag(StepView& w)
     const std::size_t n = P.size();
     const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
     const double g2 = dot(mFluid.gravity, mFluid.gravity);
-    const pellet_drag_batch batch{n,           mEpsP.data(), mRe.data(), mD.data(), mFluid.density, mFluid.viscosity,
-                                  mFhat.data()};
+    const pellet_drag_batch batch{
+        n, mEpsP.data(), mRe.data(), mD.data(), mFluid.density, mFluid.viscosity, mFhat.data(), nullptr};
     mLaw.evaluate(&batch);
     for (std::size_t i = 0; i < n; ++i) {
         if (!std::isfinite(mFhat[i]) || mFhat[i] < 0.0)

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 #include <stdexcept>
 
 namespace pellet::fluid {
@@ -41,6 +42,48 @@ std::vector<ParamSpec> dragConstantParams()
     return out;
 }
 
+/// "name = value (range [min, max]: doc)" for each of a law's constants, one per line.
+std::string describeConstants(const DragLaw& law)
+{
+    std::ostringstream s;
+    for (const DragConstant& c : law.constants)
+        s << "\n  " << c.name << " = " << c.fallback << " (range [" << c.min << ", " << c.max << "]: " << c.doc << ")";
+    return s.str();
+}
+
+/// A user's law from its library, with the scene's values of the constants it declares (in its
+/// order; its own values where the scene gives none).
+DragLaw libraryDragLaw(const Params& p, const BuildContext& ctx)
+{
+    std::filesystem::path lib = p.string("drag_library");
+    if (lib.is_relative()) lib = ctx.sceneDir / lib;
+    DragLaw law;
+    try {
+        law = loadDragLibrary(lib);
+    } catch (const std::runtime_error& e) {
+        throw ParamError("drag_library", e.what());
+    }
+    if (!p.given("drag_library_constants")) return law;
+    const auto values = p.get<std::vector<double>>("drag_library_constants");
+    if (values.size() != law.constants.size())
+        throw ParamError(
+            "drag_library_constants",
+            std::to_string(values.size()) + " values for the " + std::to_string(law.constants.size()) +
+                " constants the law '" + law.name + "' declares" +
+                (law.constants.empty() ? std::string(" (none)") : ", in this order:" + describeConstants(law)));
+    for (std::size_t k = 0; k < values.size(); ++k) {
+        const DragConstant& c = law.constants[k];
+        if (!(values[k] >= c.min && values[k] <= c.max)) {
+            std::ostringstream why;
+            why << "value " << k + 1 << " (" << c.name << ") is " << values[k] << ", outside the law's range [" << c.min
+                << ", " << c.max << "]";
+            throw ParamError("drag_library_constants", why.str());
+        }
+        law.values[k] = values[k];
+    }
+    return law;
+}
+
 /// The scene's law with the values of its constants; a constant of another law is an error.
 DragLaw chosenDragLaw(const Params& p, const BuildContext& ctx)
 {
@@ -52,15 +95,10 @@ DragLaw chosenDragLaw(const Params& p, const BuildContext& ctx)
                 throw ParamError(other.key(c), "sets a constant of drag = \"" + other.name +
                                                    "\", but this scene's law is " +
                                                    (library ? "a drag_library's" : "\"" + chosen + "\""));
-    if (library) {
-        std::filesystem::path lib = p.string("drag_library");
-        if (lib.is_relative()) lib = ctx.sceneDir / lib;
-        try {
-            return loadDragLibrary(lib);
-        } catch (const std::runtime_error& e) {
-            throw ParamError("drag_library", e.what());
-        }
-    }
+    if (library) return libraryDragLaw(p, ctx);
+    if (p.given("drag_library_constants"))
+        throw ParamError("drag_library_constants",
+                         "sets a drag_library's constants, but this scene has no drag_library");
     DragLaw law = *findDragLaw(chosen);
     for (std::size_t k = 0; k < law.constants.size(); ++k) law.values[k] = p.real(law.key(law.constants[k]));
     return law;
@@ -139,6 +177,10 @@ std::vector<ParamSpec> exchangeParams()
     return {
         stringParam("drag", "built-in drag law", "gidaspow", dragLawNames()),
         stringParam("drag_library", "a shared library with a user's drag law (overrides drag; docs/fluid.md)", ""),
+        optional(realListParam("drag_library_constants", "-",
+                               "the values of the constants the drag_library declares, in its order (drag ABI "
+                               "version 2; default the library's own values; docs/fluid.md)",
+                               std::nullopt)),
         intParam("coupling_interval", "DEM steps per fluid step", 50, 1, 100000),
         stringParam("model_type",
                     "\"A\": the fluid feels -eps grad p, the particles -V_p grad p; \"B\": the fluid -grad p, the "

@@ -92,25 +92,46 @@ DragLaw loadDragLibrary(const std::filesystem::path& file)
         return s;
     };
     const auto version = reinterpret_cast<pellet_drag_abi_version_fn>(symbol(PELLET_DRAG_SYMBOL_VERSION))();
-    if (version != PELLET_DRAG_ABI_VERSION)
+    if (version < PELLET_DRAG_ABI_OLDEST_VERSION || version > PELLET_DRAG_ABI_VERSION)
         throw std::runtime_error(where + "built for drag ABI version " + std::to_string(version) +
-                                 ", this pellet has version " + std::to_string(PELLET_DRAG_ABI_VERSION) +
+                                 ", this pellet loads versions " + std::to_string(PELLET_DRAG_ABI_OLDEST_VERSION) +
+                                 " to " + std::to_string(PELLET_DRAG_ABI_VERSION) +
                                  "; rebuild the library against this pellet");
     const char* name = reinterpret_cast<pellet_drag_name_fn>(symbol(PELLET_DRAG_SYMBOL_NAME))();
     auto evaluate = reinterpret_cast<pellet_drag_evaluate_fn>(symbol(PELLET_DRAG_SYMBOL_EVALUATE));
-    return {name ? name : file.stem().string(),
-            "user library " + file.filename().string(),
-            {},
-            {},
-            [evaluate](const pellet_drag_batch* b, const double*) { evaluate(b); },
-            lib};
+    DragLaw law{name ? name : file.stem().string(),
+                "user library " + file.filename().string(),
+                {},
+                {},
+                [evaluate](const pellet_drag_batch* b, const double* values) {
+                    pellet_drag_batch withConstants = *b;
+                    withConstants.constants = values;
+                    evaluate(&withConstants);
+                },
+                lib};
+    if (void* declared = version >= 2 ? dlsym(handle, PELLET_DRAG_SYMBOL_CONSTANTS) : nullptr) {
+        std::size_t count = 0;
+        const pellet_drag_constant* c = reinterpret_cast<pellet_drag_constants_fn>(declared)(&count);
+        if (count > 0 && !c)
+            throw std::runtime_error(where + "declares " + std::to_string(count) + " constants but returns none");
+        for (std::size_t k = 0; k < count; ++k) {
+            const pellet_drag_constant& d = c[k];
+            if (!d.name || !(d.min <= d.fallback && d.fallback <= d.max))
+                throw std::runtime_error(where + "constant " + std::to_string(k + 1) +
+                                         (d.name ? std::string(" '") + d.name + "'" : std::string(" (no name)")) +
+                                         ": its value must lie within its range [min, max]");
+            law.constants.push_back({d.name, d.doc ? d.doc : "", d.fallback, d.min, d.max});
+            law.values.push_back(d.fallback);
+        }
+    }
+    return law;
 }
 
 double evaluateFhat(const DragLaw& law, double eps, double re, double diameter, double fluidDensity,
                     double fluidViscosity)
 {
     double out = 0.0;
-    const pellet_drag_batch b{1, &eps, &re, &diameter, fluidDensity, fluidViscosity, &out};
+    const pellet_drag_batch b{1, &eps, &re, &diameter, fluidDensity, fluidViscosity, &out, nullptr};
     law.evaluate(&b);
     return out;
 }

@@ -309,7 +309,7 @@ double equilibriumSlip(const fluid::DragLaw& law, double eps, bool bfull = false
     auto excess = [&](double U) {
         const double re = rho * d * U / mu;
         double fhat = 0.0;
-        const pellet_drag_batch batch{1, &eps, &re, &d, rho, mu, &fhat};
+        const pellet_drag_batch batch{1, &eps, &re, &d, rho, mu, &fhat, nullptr};
         law.evaluate(&batch);
         return 3.0 * pi * mu * d * fhat * U - eps * weight / (bfull ? 2.0 - eps : 1.0);
     };

@@ -152,7 +152,16 @@ TEST(DragLibrary, ALibraryWithoutTheSymbolsIsRejected)
 
 TEST(DragLibrary, AnotherAbiVersionIsRejected)
 {
-    expectLoadError(PELLET_BAD_DRAG_VERSION, "built for drag ABI version 999, this pellet has version 1");
+    expectLoadError(PELLET_BAD_DRAG_VERSION, "built for drag ABI version 999, this pellet loads versions 1 to 2");
+}
+
+TEST(DragLibrary, AVersionOneLibraryStillLoadsWithoutConstants)
+{
+    // Version 2 only appended to the batch: a version-1 law reads what it always read.
+    const DragLaw law = loadDragLibrary(PELLET_VERSION1_DRAG);
+    EXPECT_EQ(law.name, "version_one");
+    EXPECT_TRUE(law.constants.empty());
+    EXPECT_DOUBLE_EQ(evaluateFhat(law, 0.4, 10.0), 2.5); // its Fhat = 1 / eps
 }
 
 TEST(DragLaws, RichardsonZakiHoldsAHomogeneousBedWhereTheSlipIsTheTerminalVelocityTimesEpsToTheN)

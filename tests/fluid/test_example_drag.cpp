@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 
 using namespace pellet;
@@ -31,12 +32,44 @@ TEST(ExampleDragLibrary, LoadsAndMatchesTheBuiltinWenYu)
             EXPECT_DOUBLE_EQ(evaluateFhat(law, eps, re), evaluateFhat(builtin, eps, re));
 }
 
+namespace {
+/// A scene of one sphere in the plug fluid with the example law and the extra [fluid] lines.
+std::string sceneWithTheLibrary(const std::string& fluidLines)
+{
+    std::string text = test::kGlass + test::oneSphere(0.05, 2.94e-3, false) + test::plugInPipe(0.1) +
+                       "cell_size = 3e-3\ndrag_library = \"";
+    text += library();
+    text += "\"\n" + fluidLines + "[[stage]]\nduration = 0.01\n";
+    return text;
+}
+} // namespace
+
 TEST(ExampleDragLibrary, AScenePicksItUp)
 {
-    const std::string text = test::kGlass + test::oneSphere(0.05, 2.94e-3, false) + test::plugInPipe(0.1) +
-                             "cell_size = 3e-3\ndrag_library = \"" + library() + R"("
-[[stage]]
-duration = 0.01
-)";
-    EXPECT_NO_THROW(loadSceneText(text, "test.toml", builtinRegistry()));
+    EXPECT_NO_THROW(loadSceneText(sceneWithTheLibrary(""), "test.toml", builtinRegistry()));
+}
+
+TEST(ExampleDragLibrary, ItsDeclaredConstantIsSetByTheSceneAndChecked)
+{
+    // The library declares one constant, the exponent n of eps^-n (3.65); at Re = 10 the law is
+    // (1 + 0.15 10^0.687) eps^-n, so n = 2.39 changes Fhat at eps = 0.5 by 2^(2.39 - 3.65).
+    const DragLaw law = loadDragLibrary(library());
+    ASSERT_EQ(law.constants.size(), 1u);
+    EXPECT_STREQ(law.constants[0].name, "exponent");
+    DragLaw changed = law;
+    changed.values[0] = 2.39;
+    EXPECT_NEAR(evaluateFhat(changed, 0.5, 10.0) / evaluateFhat(law, 0.5, 10.0), std::pow(2.0, 2.39 - 3.65), 1e-12);
+    EXPECT_NO_THROW(
+        loadSceneText(sceneWithTheLibrary("drag_library_constants = [2.39]\n"), "test.toml", builtinRegistry()));
+    auto error = [](const std::string& lines) {
+        try {
+            loadSceneText(sceneWithTheLibrary(lines), "test.toml", builtinRegistry());
+        } catch (const std::exception& e) {
+            return std::string(e.what());
+        }
+        return std::string("no error");
+    };
+    EXPECT_NE(error("drag_library_constants = [2.39, 1.0]\n").find("2 values for the 1 constants"), std::string::npos);
+    EXPECT_NE(error("drag_library_constants = [7.0]\n").find("value 1 (exponent) is 7, outside the law's range [1, 6]"),
+              std::string::npos);
 }

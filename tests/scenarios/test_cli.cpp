@@ -126,6 +126,9 @@ TEST(Cli, ADragConstantIsCheckedAndBelongsToTheScenesLaw)
     const Result range = shell("check " + scene + " --set fluid.richardson_zaki_exponent=7");
     EXPECT_EQ(range.code, 2) << range.out;
     EXPECT_NE(range.out.find("allowed: [1, 6]"), std::string::npos) << range.out;
+    const Result noLibrary = shell("check " + scene + " --set fluid.drag_library_constants=[1.0]");
+    EXPECT_EQ(noLibrary.code, 2) << noLibrary.out;
+    EXPECT_NE(noLibrary.out.find("this scene has no drag_library"), std::string::npos) << noLibrary.out;
 }
 
 TEST(Cli, TomlReferenceIsCurrent)
