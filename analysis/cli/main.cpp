@@ -5,13 +5,13 @@
 
 #include "pellet/analysis/output_file.hpp"
 
-#include <CLI/CLI.hpp>
+#include "command_line.hpp"
 
 #include <iostream>
 
 namespace {
 
-constexpr int kExitBadInput = 2;
+using pellet::cli::kExitBadInput;
 
 void declareOptions(CLI::App& app, pellet::cli::AnalyzeOptions& o)
 {
@@ -42,14 +42,7 @@ int main(int argc, char** argv)
                  "pellet analyze"};
     pellet::cli::AnalyzeOptions options;
     declareOptions(app, options);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return kExitBadInput;
-    }
+    if (const auto code = pellet::cli::parseArguments(app, argc, argv)) return *code;
     try {
         return pellet::cli::analyze(options);
     } catch (const pellet::analysis::AnalysisError& e) {

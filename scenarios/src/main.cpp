@@ -2,6 +2,7 @@
 // nothing written), 3 the run failed (diagnosis printed, output left as *.partial),
 // 130 interrupted, 1 any other error.
 
+#include "command_line.hpp"
 #include "duration.hpp"
 #include "info.hpp"
 #include "json.hpp"
@@ -38,7 +39,7 @@ using pellet::cli::json;
 
 namespace {
 
-constexpr int kExitBadInput = 2, kExitFailed = 3, kExitInterrupted = 130;
+using cli::kExitBadInput, cli::kExitFailed, cli::kExitInterrupted;
 
 std::string hex(std::uint64_t h)
 {
@@ -395,14 +396,7 @@ int main(int argc, char** argv)
     CommandLine c;
     declareRunCheckBench(app, c);
     declareAnalyzeSweepInfo(app, c);
-    try {
-        app.parse(argc, argv);
-    } catch (const CLI::CallForHelp& e) {
-        return app.exit(e);
-    } catch (const CLI::ParseError& e) {
-        app.exit(e);
-        return kExitBadInput;
-    }
+    if (const auto code = pellet::cli::parseArguments(app, argc, argv)) return *code;
     try {
         return dispatch(c);
     } catch (const SceneError& e) {
