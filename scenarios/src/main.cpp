@@ -176,6 +176,33 @@ int bench(const std::string& path, std::size_t threads, std::uint64_t steps, int
     return 0;
 }
 
+/// The end-of-run summary: steps and rates, energy, contacts, wall loads, phases, the output.
+void printSummary(const Scene& sc, const RunOutcome& o, std::uint64_t firstStep)
+{
+    const World& w = *sc.world;
+    const double steps = double(w.step - firstStep); // taken by this run, for its rates
+    std::cout << std::setprecision(6) << "summary\n"
+              << "  steps              " << w.step
+              << (firstStep == 0 ? std::string() : " (" + std::to_string(w.step - firstStep) + " in this run)")
+              << " in " << o.wallSeconds << " s wall (" << steps / o.wallSeconds << " steps/s, "
+              << steps * double(w.particles.size()) / o.wallSeconds << " particle-steps/s)\n"
+              << "  kinetic energy     " << w.kineticEnergy() << " J\n"
+              << "  contacts           " << w.touchingPairs() << " particle-particle\n";
+    for (std::size_t k = 0; k < w.walls.size(); ++k) {
+        const Vec3 f = w.wallLoads()[k].total();
+        std::cout << "  wall " << k << " load        [" << f.x << ", " << f.y << ", " << f.z << "] N  ("
+                  << w.walls[k]->describe() << ")\n";
+    }
+    std::cout << "  neighbour builds   " << w.profile.neighborBuilds << "\n  phases [s]        ";
+    for (int p = 0; p < Profile::Count; ++p) std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds(p);
+    std::cout << "\n  state hash         " << hex(w.stateHash()) << "\n";
+    if (sc.hasOutput)
+        std::cout << "  output             "
+                  << (o.status == RunStatus::Completed ? sc.outputPath.string()
+                                                       : sc.outputPath.string() + ".partial (incomplete)")
+                  << "\n";
+}
+
 int run(const std::string& path, const std::string& out, const std::string& restart, bool quiet,
         const std::string& logPath, std::size_t threads, const Overrides& overrides)
 {
@@ -220,7 +247,6 @@ int run(const std::string& path, const std::string& out, const std::string& rest
     std::signal(SIGTERM, onSignal);
     const std::uint64_t firstStep = w.step; // a restart continues the step count
     const RunOutcome o = runStages(w, sc.stages, opt.restartFrom.has_value(), opt.progress, 2.0);
-    const double steps = double(w.step - firstStep); // taken by this run, for its rates
     if (!quiet || o.status != RunStatus::Completed) {
         std::ostream& os = o.status == RunStatus::Completed ? std::cout : std::cerr;
         os << std::setprecision(6) << (o.status == RunStatus::Failed ? "error: run failed: " : "") << o.message << "\n";
@@ -229,29 +255,7 @@ int run(const std::string& path, const std::string& out, const std::string& rest
             os << "  suggested dt: " << std::min(automaticTimeStep(sc.scales, sc.policy), 0.5 * w.settings.dt)
                << " s (now " << w.settings.dt << " s)\n";
     }
-    if (!quiet) {
-        std::cout << std::setprecision(6) << "summary\n"
-                  << "  steps              " << w.step
-                  << (firstStep == 0 ? std::string() : " (" + std::to_string(w.step - firstStep) + " in this run)")
-                  << " in " << o.wallSeconds << " s wall (" << steps / o.wallSeconds << " steps/s, "
-                  << steps * double(w.particles.size()) / o.wallSeconds << " particle-steps/s)\n"
-                  << "  kinetic energy     " << w.kineticEnergy() << " J\n"
-                  << "  contacts           " << w.touchingPairs() << " particle-particle\n";
-        for (std::size_t k = 0; k < w.walls.size(); ++k) {
-            const Vec3 f = w.wallLoads()[k].total();
-            std::cout << "  wall " << k << " load        [" << f.x << ", " << f.y << ", " << f.z << "] N  ("
-                      << w.walls[k]->describe() << ")\n";
-        }
-        std::cout << "  neighbour builds   " << w.profile.neighborBuilds << "\n  phases [s]        ";
-        for (int p = 0; p < Profile::Count; ++p)
-            std::cout << " " << Profile::phaseName(p) << " " << w.profile.seconds(p);
-        std::cout << "\n  state hash         " << hex(w.stateHash()) << "\n";
-        if (sc.hasOutput)
-            std::cout << "  output             "
-                      << (o.status == RunStatus::Completed ? sc.outputPath.string()
-                                                           : sc.outputPath.string() + ".partial (incomplete)")
-                      << "\n";
-    }
+    if (!quiet) printSummary(sc, o, firstStep);
     if (log)
         log << "{\"event\":\"finish\",\"status\":"
             << json(o.status == RunStatus::Completed ? "completed"

@@ -15,6 +15,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <numbers>
@@ -321,6 +322,91 @@ double equilibriumSlip(const fluid::DragLaw& law, double eps, bool bfull = false
     return 0.5 * (lo + hi);
 }
 
+/// The void fraction at which the law puts a homogeneous bed with this superficial slip.
+double impliedVoidFraction(const fluid::DragLaw& law, double slip, bool bfull)
+{
+    double lo = 0.4, hi = 0.95;
+    for (int it = 0; it < 60; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        (equilibriumSlip(law, mid, bfull) < slip ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+}
+
+/// count spheres of diameter d spread evenly over an 8 x 8 x 16 lattice filling the box
+/// [-w/2, w/2]^2 x [0, h], each jittered by up to 0.05 mm (so the bed does not start ordered).
+void writeJitteredLattice(const std::filesystem::path& csvPath, int count, double width, double height, double d)
+{
+    const int nx = 8, nz = 2 * nx, sites = nx * nx * nz;
+    ASSERT_LE(count, sites);
+    std::ofstream csv(csvPath);
+    csv << "id,x,y,z,radius,vx,vy,vz\n";
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> jitter(-0.05e-3, 0.05e-3);
+    for (int k = 0; k < count; ++k) {
+        const int site = int(std::int64_t(k) * sites / count);
+        const int i = site % nx, j = (site / nx) % nx, l = site / (nx * nx);
+        csv << k << "," << -0.5 * width + (i + 0.5) * width / nx + jitter(rng) << ","
+            << -0.5 * width + (j + 0.5) * width / nx + jitter(rng) << "," << (l + 0.5) * height / nz + jitter(rng)
+            << "," << 0.5 * d << ",0,0,0\n";
+    }
+}
+
+/// The periodic 48 x 48 x 96 mm box of bed.csv in the plug model: a 1-s stage, then a 2-s one.
+std::string periodicBedScene(const std::string& law, double filter, const std::string& modelType)
+{
+    std::ostringstream text;
+    text << kMaterials << R"(
+[periodic]
+min = [-0.024, -0.024, 0.0]
+max = [0.024, 0.024, 0.096]
+[[insert]]
+type = "file"
+path = "bed.csv"
+material = "glass"
+[fluid]
+model = "plug"
+drag = ")"
+         << law << R"("
+region = "box"
+box_min = [-0.024, -0.024, 0.0]
+box_max = [0.024, 0.024, 0.096]
+cell_size = 3e-3
+filter_length = )"
+         << filter << R"(
+inlet_velocity = 0.132
+ramp_time = 0.0
+deposit = "divided"
+force_update = "fluid_step"
+model_type = ")"
+         << modelType << R"("
+[[stage]]
+duration = 1.0
+[[stage]]
+duration = 2.0
+)";
+    return text.str();
+}
+
+/// The particles' mean vertical velocity, sampled every 100 steps over the next `duration`.
+double meanVerticalVelocity(World& w, double duration)
+{
+    double sum = 0.0;
+    long samples = 0;
+    const double end = w.time + duration;
+    while (w.time < end - 0.5 * w.settings.dt) {
+        if (!w.advance()) {
+            ADD_FAILURE() << *w.failure();
+            return NAN;
+        }
+        if (w.step % 100 != 0) continue;
+        double vz = 0.0;
+        for (const auto& v : w.particles.velocity) vz += v.z;
+        sum += vz / double(w.particles.size()), ++samples;
+    }
+    return sum / double(samples);
+}
+
 } // namespace
 
 // docs/fluid.md, "The periodic homogeneous bed": a periodic, wall-free bed at the void fraction a drag law implies for
@@ -364,87 +450,21 @@ TEST(FluidCoupling, PeriodicHomogeneousBedSitsAtTheDragLawsEquilibrium)
     for (auto [name, table, filter, modelType] : laws) {
         const fluid::DragLaw& law = *fluid::findDragLaw(name);
         const bool bfull = std::string(modelType) == "Bfull";
-        if (table == 0.0) { // the void fraction at which the law carries the bed at U
-            double lo = 0.4, hi = 0.95;
-            for (int it = 0; it < 60; ++it) {
-                const double mid = 0.5 * (lo + hi);
-                (equilibriumSlip(law, mid, bfull) < U ? lo : hi) = mid;
-            }
-            table = 0.5 * (lo + hi);
-        }
+        if (table == 0.0) table = impliedVoidFraction(law, U, bfull); // where the law carries the bed at U
         EXPECT_NEAR(equilibriumSlip(law, table, bfull), U, 0.01 * U)
             << name << ": the law against its homogeneous equilibrium";
-        // N spheres for the table's eps on a lattice (jittered, so the bed does not start ordered).
+        // N spheres for the table's eps on a jittered lattice.
         const int count = int(std::lround((1.0 - table) * width * width * height / (pi / 6.0 * d * d * d)));
         const double eps = 1.0 - count * pi / 6.0 * d * d * d / (width * width * height);
-        const int nx = 8, nz = 2 * nx, sites = nx * nx * nz; // spacing 6 mm
-        ASSERT_LE(count, sites);
         test::TempDir dir("periodic-bed");
-        std::ofstream csv(dir.path / "bed.csv");
-        csv << "id,x,y,z,radius,vx,vy,vz\n";
-        std::mt19937_64 rng(5);
-        std::uniform_real_distribution<double> jitter(-0.05e-3, 0.05e-3);
-        for (int k = 0; k < count; ++k) {
-            const int site = int(std::int64_t(k) * sites / count); // spread evenly over the lattice
-            const int i = site % nx, j = (site / nx) % nx, l = site / (nx * nx);
-            csv << k << "," << -0.5 * width + (i + 0.5) * width / nx + jitter(rng) << ","
-                << -0.5 * width + (j + 0.5) * width / nx + jitter(rng) << "," << (l + 0.5) * height / nz + jitter(rng)
-                << "," << 0.5 * d << ",0,0,0\n";
-        }
-        csv.close();
-        std::ostringstream text;
-        text << kMaterials << R"(
-[periodic]
-min = [-0.024, -0.024, 0.0]
-max = [0.024, 0.024, 0.096]
-[[insert]]
-type = "file"
-path = "bed.csv"
-material = "glass"
-[fluid]
-model = "plug"
-drag = ")" << name
-             << R"("
-region = "box"
-box_min = [-0.024, -0.024, 0.0]
-box_max = [0.024, 0.024, 0.096]
-cell_size = 3e-3
-filter_length = )"
-             << filter << R"(
-inlet_velocity = 0.132
-ramp_time = 0.0
-deposit = "divided"
-force_update = "fluid_step"
-model_type = ")"
-             << modelType << R"("
-[[stage]]
-duration = 1.0
-[[stage]]
-duration = 2.0
-)";
-        Scene s = loadSceneText(text.str(), dir.path / "bed.toml", builtinRegistry());
+        writeJitteredLattice(dir.path / "bed.csv", count, width, height, d);
+        Scene s = loadSceneText(periodicBedScene(name, filter, modelType), dir.path / "bed.toml", builtinRegistry());
         prepareScene(s, false);
         World& w = *s.world;
         std::vector<Stage> settle{s.stages[0]};
         ASSERT_EQ(runStages(w, settle, false, {}).status, RunStatus::Completed) << name;
-        double sum = 0.0;
-        long samples = 0;
-        const double end = w.time + 2.0;
-        while (w.time < end - 0.5 * w.settings.dt) {
-            ASSERT_TRUE(w.advance()) << name << ": " << *w.failure();
-            if (w.step % 100 != 0) continue;
-            double vz = 0.0;
-            for (const auto& v : w.particles.velocity) vz += v.z;
-            sum += vz / double(w.particles.size()), ++samples;
-        }
-        const double meanVz = sum / double(samples), slip = U - eps * meanVz;
-        // The void fraction at which the law puts a bed with this slip.
-        double lo = 0.4, hi = 0.95;
-        for (int it = 0; it < 60; ++it) {
-            const double mid = 0.5 * (lo + hi);
-            (equilibriumSlip(law, mid, bfull) < slip ? lo : hi) = mid;
-        }
-        const double implied = 0.5 * (lo + hi);
+        const double meanVz = meanVerticalVelocity(w, 2.0), slip = U - eps * meanVz;
+        const double implied = impliedVoidFraction(law, slip, bfull);
         std::cout << name << " (model " << modelType << "): eps " << eps << ", <v_z> " << meanVz << " m/s, slip "
                   << slip << " m/s, implied eps " << implied << " (table " << table << ")\n";
         EXPECT_NEAR(implied, table, 0.02 * table) << name << " model " << modelType;
