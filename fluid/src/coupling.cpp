@@ -29,6 +29,7 @@ void FluidCoupling::setup(World& w, bool restarting)
     auto& P = w.particles;
     const double dmax = 2.0 * *std::max_element(P.radius.begin(), P.radius.end());
     if (!mSettings.filterLengthGiven) mSettings.voids.filterLength = dmax;
+    mFluidStepSeconds = mSettings.interval * w.settings.dt;
     if (mSettings.voids.scheme == VoidScheme::Centre && dmax > mSettings.cellSize)
         std::cerr << "warning: [fluid] void_fraction = \"centre\" with particles (d = " << dmax
                   << " m) larger than the cells (" << mSettings.cellSize
@@ -195,6 +196,22 @@ void FluidCoupling::noteStrongest(const ParticleStore& P, std::size_t i, const V
     const double ratio2 = dot(f, f) / weight2;
     if (ratio2 <= mStrongest.ratio2) return;
     mStrongest = {ratio2, P.id[i], P.position[i], mExplicitForce[i], drag, mEpsP[i]};
+}
+
+std::vector<std::pair<std::string, std::string>> FluidCoupling::summary() const
+{
+    std::ostringstream cells, drag, step;
+    cells << std::setprecision(4) << mModel->name() << " on " << (mGrid ? mGrid->size() : 0) << " cells of "
+          << mSettings.cellSize << " m, void fraction \"" << voidSchemeName(mSettings.voids.scheme) << "\"";
+    if (mSettings.voids.scheme == VoidScheme::Diffusion) cells << " over b = " << mSettings.voids.filterLength << " m";
+    drag << mLaw.name;
+    for (std::size_t k = 0; k < mLaw.constants.size(); ++k)
+        drag << (k ? ", " : " (") << (mLaw.library ? std::string(mLaw.constants[k].name) : mLaw.key(mLaw.constants[k]))
+             << " = " << mLaw.values[k] << (k + 1 == mLaw.constants.size() ? ")" : "");
+    if (mSettings.fluctuation.enabled()) drag << ", fluctuation sigma = " << mSettings.fluctuation.relativeStd;
+    step << std::setprecision(4) << mFluidStepSeconds << " s (every " << mSettings.interval << " DEM steps)"
+         << (mSettings.overlap ? ", overlapped" : "");
+    return {{"fluid", cells.str()}, {"drag", drag.str()}, {"fluid step", step.str()}};
 }
 
 std::optional<std::string> FluidCoupling::explainFailure() const

@@ -140,6 +140,7 @@ public:
     /// is no state of a bed.
     static constexpr double kFluidDrivenRatio = 10.0;
     std::optional<std::string> explainFailure() const override;
+    std::vector<std::pair<std::string, std::string>> summary() const override;
 
     void finish(World& w, RunStatus status) override;
 
@@ -221,6 +222,7 @@ private:
     CouplingSettings mSettings;
     FluidProperties mFluid;
     DragLaw mLaw;
+    double mFluidStepSeconds = 0.0; ///< the coupling interval in seconds, for summary()
     std::unique_ptr<FluidModel> mModel;
     std::optional<Grid> mGrid;
     std::optional<VoidFraction> mVoids;

@@ -51,6 +51,13 @@ VoidScheme parseVoidScheme(const std::string& name)
     throw std::invalid_argument("unknown void-fraction scheme '" + name + "'");
 }
 
+std::string voidSchemeName(VoidScheme scheme)
+{
+    for (const auto& [name, s] : kSchemes)
+        if (s == scheme) return name;
+    return "?";
+}
+
 std::vector<std::string> voidSchemeNames()
 {
     std::vector<std::string> out;

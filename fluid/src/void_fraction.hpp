@@ -18,6 +18,7 @@ namespace pellet::fluid {
 enum class VoidScheme { Diffusion, Centre, Divided, BigParticle, CfdemBigParticle, CfdemDivided };
 VoidScheme parseVoidScheme(const std::string& name);
 std::vector<std::string> voidSchemeNames();
+std::string voidSchemeName(VoidScheme scheme);
 
 struct VoidSettings {
     VoidScheme scheme = VoidScheme::Diffusion;

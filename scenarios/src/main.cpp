@@ -69,6 +69,9 @@ void printScales(std::ostream& o, const Scene& sc)
               << " s, overlap " << 100 * p.overlapRatio << " % of d\n";
     o << "  stability limit    " << stableTimeStepLimit(s) << " s\n"
       << "  skin               " << w.settings.skin << " m\n";
+    for (const auto& plugin : w.plugins)
+        for (const auto& [label, text] : plugin->summary())
+            o << "  " << std::left << std::setw(19) << label << std::right << text << "\n";
     if (s.maxOverlapRatio > 0.1)
         std::cerr << "warning: at " << sc.policy.impactSpeed << " m/s the expected overlap is "
                   << 100 * s.maxOverlapRatio

@@ -118,7 +118,11 @@ TEST(Cli, ADragConstantIsCheckedAndBelongsToTheScenesLaw)
     // The main job's law is Richardson-Zaki: its exponent may be set within its range; Wen-Yu's
     // exponent is another law's constant.
     const auto scene = (pellet::test::sourceDir() / "scenarios/study/validation.toml").string();
-    EXPECT_EQ(shell("check " + scene + " --set fluid.richardson_zaki_exponent=2.6").code, 0);
+    const Result set = shell("check " + scene + " --set fluid.richardson_zaki_exponent=2.6");
+    EXPECT_EQ(set.code, 0) << set.out;
+    EXPECT_NE(set.out.find("richardson_zaki (richardson_zaki_exponent = 2.6)"), std::string::npos) << set.out;
+    // The fluid's summary line: the step is the coupling interval (50) times dt (4.402e-05 s).
+    EXPECT_NE(set.out.find("fluid step         0.002201 s (every 50 DEM steps)"), std::string::npos) << set.out;
     const Result other = shell("check " + scene + " --set fluid.wen_yu_exponent=3");
     EXPECT_EQ(other.code, 2) << other.out;
     EXPECT_NE(other.out.find("key 'wen_yu_exponent'"), std::string::npos) << other.out;

@@ -96,6 +96,9 @@ public:
     /// (a fluid that pushed a particle with many times its weight), else nothing. The run's
     /// error then says so instead of suggesting a shorter DEM step.
     virtual std::optional<std::string> explainFailure() const { return std::nullopt; }
+    /// Lines for `pellet check` and a run's header, after setup: (label, what the plugin
+    /// derived from the scene), e.g. the fluid's cells and drag law; none by default.
+    virtual std::vector<std::pair<std::string, std::string>> summary() const { return {}; }
     /// The uniform acceleration the plugin gives every particle (gravity), if it does, so that
     /// the scene can hand the same field to the plugins built after it (the fluid's).
     virtual std::optional<Vec3> uniformAcceleration() const { return std::nullopt; }
