@@ -1,4 +1,5 @@
 #include "analyze.hpp"
+#include "command_line.hpp"
 #include "summary_columns.hpp"
 
 #include "json.hpp"
@@ -26,14 +27,6 @@ namespace pellet::cli {
 namespace {
 
 using namespace pellet::analysis;
-
-/// The folder of this executable (the plot script is copied beside it by the build).
-std::filesystem::path executableDir()
-{
-    std::error_code ec;
-    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    return ec ? std::filesystem::path(".") : exe.parent_path();
-}
 
 /// What every section reads: the file, its snapshots and the window.
 struct Run {

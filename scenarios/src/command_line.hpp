@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <optional>
 
 namespace pellet::cli {
@@ -25,6 +26,15 @@ inline std::optional<int> parseArguments(CLI::App& app, int argc, char** argv)
         return kExitBadInput;
     }
     return std::nullopt;
+}
+
+/// The folder of the running executable, where the build puts its companions (pellet-analyze,
+/// the plot scripts); "." if /proc/self/exe cannot be read.
+inline std::filesystem::path executableDir()
+{
+    std::error_code ec;
+    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+    return ec ? std::filesystem::path(".") : exe.parent_path();
 }
 
 } // namespace pellet::cli

@@ -286,9 +286,7 @@ int run(const std::string& path, const std::string& out, const std::string& rest
 /// that the engine's command does not depend on them); returns only if it cannot be run.
 int runAnalyzer(const std::vector<std::string>& args)
 {
-    std::error_code ec;
-    const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    const auto analyzer = (ec ? std::filesystem::path(".") : self.parent_path()) / "pellet-analyze";
+    const auto analyzer = cli::executableDir() / "pellet-analyze";
     std::vector<std::string> words{analyzer.string()};
     words.insert(words.end(), args.begin(), args.end());
     std::vector<char*> argv;

@@ -1,5 +1,6 @@
 #include "sweep.hpp"
 
+#include "command_line.hpp"
 #include "duration.hpp"
 #include "session.hpp"
 #include "sweep_case.hpp"
@@ -274,9 +275,7 @@ void checkPlots(const SweepPlan& plan)
 int drawPlots(const SweepPlan& plan, const std::filesystem::path& out)
 {
     if (plan.plots.empty()) return 0;
-    std::error_code ec;
-    const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-    std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 '" + (exe.parent_path() / "sweep_plots.py").string() + "' '" +
+    std::string cmd = "MPLBACKEND=Agg /usr/bin/python3 '" + (executableDir() / "sweep_plots.py").string() + "' '" +
                       (out / "results.csv").string() + "'";
     for (const auto& p : plan.plots) cmd += " " + p.kind + ":" + p.x + ":" + p.y;
     if (std::system(cmd.c_str()) == 0) return 0;
