@@ -22,6 +22,7 @@ add_library(pellet_fluid STATIC
   src/models/k_epsilon.cpp
   src/fast_reductions.cpp
   src/filter_modes.cpp
+  src/section_modes.cpp
   src/pressure.cpp
   src/multigrid.cpp
   src/void_fraction.cpp
@@ -29,11 +30,12 @@ add_library(pellet_fluid STATIC
   src/cfdem_schemes.cpp
   src/coupling_params.cpp)
 add_library(pellet::fluid ALIAS pellet_fluid)
-# The filter's section modes (a generalized eigenproblem, solved once at set-up) in Eigen's scalar
-# code and for the generic x86-64 instruction set: with -march=native their last bits (and every
-# filtered fluid run's state) changed with the CPU; set-up only, so it costs nothing measurable.
-set_source_files_properties(src/filter_modes.cpp PROPERTIES COMPILE_DEFINITIONS EIGEN_DONT_VECTORIZE
-                                                          COMPILE_OPTIONS "-march=x86-64")
+# The filter's section modes (a generalized eigenproblem, solved once at set-up) and the transforms
+# by them (a dense product per layer, every fluid step) for the generic x86-64 instruction set:
+# Eigen's kernels for another one (-march=native) sum in another order and fuse multiply-adds, so
+# the last bits of every filtered fluid run's state would change with the CPU. Both files alike,
+# so that the Eigen kernels they share are one definition.
+set_source_files_properties(src/section_modes.cpp src/filter_modes.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
 target_include_directories(pellet_fluid PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(pellet_fluid PUBLIC pellet::engine PRIVATE Eigen3::Eigen OpenVDB::openvdb SUNDIALS::arkode SUNDIALS::nvecserial
                                                      SUNDIALS::sunlinsolspgmr SUNDIALS::sunlinsolband SUNDIALS::sunmatrixband ${CMAKE_DL_LIBS} pellet_warnings)

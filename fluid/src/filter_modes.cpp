@@ -1,56 +1,62 @@
 #include "filter_modes.hpp"
 
-#include <Eigen/Eigenvalues>
+#include <Eigen/Dense>
 
-#include <stdexcept>
+#include <algorithm>
+#include <cmath>
 
 namespace pellet::fluid {
 
-SectionModes sectionModes(std::span<const double> diagonal, std::span<const std::array<std::uint32_t, 4>> lateral,
-                          std::span<const std::array<double, 4>> weight, std::span<const double> volume)
-{
-    const auto n = Eigen::Index(diagonal.size());
-    Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n, n);
-    Eigen::MatrixXd V = Eigen::MatrixXd::Zero(n, n);
-    for (Eigen::Index c = 0; c < n; ++c) {
-        const auto k = std::size_t(c);
-        M(c, c) += diagonal[k];
-        for (std::size_t q = 0; q < 4; ++q) M(c, Eigen::Index(lateral[k][q])) -= weight[k][q];
-        V(c, c) = volume[k];
-    }
-    // The generalised symmetric-definite problem, normalised so that Phi^T V Phi = I.
-    Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(M, V);
-    if (solver.info() != Eigen::Success) throw std::runtime_error("the filter's section modes did not converge");
-    SectionModes s;
-    s.count = std::size_t(n);
-    s.phi.resize(s.count * s.count);
-    s.lambda.resize(s.count);
-    for (Eigen::Index m = 0; m < n; ++m) {
-        s.lambda[std::size_t(m)] = solver.eigenvalues()(m);
-        for (Eigen::Index c = 0; c < n; ++c) {
-            const double v = solver.eigenvectors()(c, m);
-            s.phi[std::size_t(c * n + m)] = v;
-        }
-    }
-    return s;
-}
-
 namespace {
+
 using RowMajor = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
 using ConstRows = Eigen::Map<const RowMajor>;
 using Rows = Eigen::Map<RowMajor>;
+using Stride = Eigen::OuterStride<>;
+/// A class's columns of the modes' amplitudes (one row a layer, count values apart).
+using ClassColumns = Eigen::Map<RowMajor, 0, Stride>;
+using ConstClassColumns = Eigen::Map<const RowMajor, 0, Stride>;
 } // namespace
 
-void SectionModes::toModes(std::span<const double> x, std::span<double> alpha, std::size_t layers) const
+void SectionModes::toModes(std::span<const double> x, std::span<double> alpha, std::size_t layers)
 {
-    const auto L = Eigen::Index(layers), P = Eigen::Index(count);
-    Rows(alpha.data(), L, P).noalias() = ConstRows(x.data(), L, P) * ConstRows(phi.data(), P, P);
+    const std::size_t P = count, Q = mOrbits.size();
+    const double scale = 1.0 / std::sqrt(double(mOrbitSize));
+    mFolded.resize(layers * Q);
+    for (const Class& k : mClasses) {
+        for (std::size_t l = 0; l < layers; ++l) { // the layer's components along the class's b_o
+            const double* xl = x.data() + l * P;
+            double* f = mFolded.data() + l * Q;
+            for (std::size_t o = 0; o < Q; ++o) {
+                double v = 0.0;
+                for (std::size_t g = 0; g < mOrbitSize; ++g) v += k.sign[g] * xl[mOrbits[o][g]];
+                f[o] = scale * v;
+            }
+        }
+        const auto L = Eigen::Index(layers), q = Eigen::Index(Q);
+        ClassColumns(alpha.data() + k.first, L, q, Stride(Eigen::Index(P))).noalias() =
+            ConstRows(mFolded.data(), L, q) * ConstRows(k.psi.data(), q, q);
+    }
 }
 
-void SectionModes::fromModes(std::span<const double> alpha, std::span<double> x, std::size_t layers) const
+void SectionModes::fromModes(std::span<const double> alpha, std::span<double> x, std::size_t layers)
 {
-    const auto L = Eigen::Index(layers), P = Eigen::Index(count);
-    Rows(x.data(), L, P).noalias() = ConstRows(alpha.data(), L, P) * ConstRows(phi.data(), P, P).transpose();
+    const std::size_t P = count, Q = mOrbits.size();
+    const double scale = 1.0 / std::sqrt(double(mOrbitSize));
+    mProduct.resize(layers * Q);
+    std::fill(x.begin(), x.begin() + std::ptrdiff_t(layers * P), 0.0);
+    for (const Class& k : mClasses) {
+        const auto L = Eigen::Index(layers), q = Eigen::Index(Q);
+        Rows(mProduct.data(), L, q).noalias() =
+            ConstClassColumns(alpha.data() + k.first, L, q, Stride(Eigen::Index(P))) *
+            ConstRows(k.psi.data(), q, q).transpose();
+        for (std::size_t l = 0; l < layers; ++l) { // back along each b_o
+            double* xl = x.data() + l * P;
+            const double* f = mProduct.data() + l * Q;
+            for (std::size_t o = 0; o < Q; ++o)
+                for (std::size_t g = 0; g < mOrbitSize; ++g) xl[mOrbits[o][g]] += scale * k.sign[g] * f[o];
+        }
+    }
 }
 
 void LayerSolver::factor(std::span<const double> lambda, double beta, std::size_t layers, bool ring)

@@ -175,8 +175,9 @@ void VoidFraction::filterByModes(std::span<double> amount, std::size_t c0)
     if (mModes.count != P) {
         const SectionStencil& S = mStencil;
         std::vector<double> volume(P);
-        for (std::size_t c = 0; c < P; ++c) volume[c] = g.openVolume(c);
-        mModes = sectionModes(S.diag[2], S.lateral, S.weight, volume);
+        std::vector<std::array<int, 2>> ij(P);
+        for (std::size_t c = 0; c < P; ++c) volume[c] = g.openVolume(c), ij[c] = {g.ijk(c)[0], g.ijk(c)[1]};
+        mModes = sectionModes(S.diag[2], S.lateral, S.weight, volume, ij);
     }
     const bool ring = g.periodicLayers() && layers >= 3;
     if (!mModeSolver.factored(P, layers, ring)) {

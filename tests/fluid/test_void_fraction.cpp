@@ -2,6 +2,7 @@
 // scheme's conservation of the particles' volume (a deposit must conserve the particles' volume).
 #include "cfdem_schemes.hpp"
 #include "coupling.hpp"
+#include "filter_modes.hpp"
 #include "geometry.hpp"
 #include "pellet/engine/world.hpp"
 #include "pellet/fluid/grid.hpp"
@@ -378,6 +379,49 @@ TEST(VoidFraction, TheDirectFilterMatchesTheIterativeOne)
         EXPECT_NEAR(solid, bed.volume, 1e-15 * bed.volume * 1e3);
         EXPECT_GT(largest, 0.1 * g.cellVolume()); // a deposit, filtered but not flattened
         EXPECT_LT(worst, 1e-9 * largest) << (region.shape == Region::Shape::Box ? "periodic box" : "pipe");
+    }
+}
+
+TEST(VoidFraction, TheSectionModesInvertTheSectionMatrixWithOrWithoutItsMirrors)
+{
+    // With M = V Phi Lambda Phi^T V, the modes give M^-1 a = Phi Lambda^-1 Phi^T a: a check of
+    // the eigenvectors, their normalisation and the transforms on a pipe's section (symmetric:
+    // four classes) and on the same section with one volume moved (one class of single cells).
+    const Grid g(pipe(0.0127, 0.0, 0.01), 1.96e-3);
+    const std::size_t P = g.cellsPerLayer();
+    const double kappa = 0.5 * g.cellSize() * g.cellSize();
+    std::vector<std::array<std::uint32_t, 4>> lateral(P);
+    std::vector<std::array<double, 4>> weight(P);
+    std::vector<double> diagonal(P), volume(P);
+    std::vector<std::array<int, 2>> ij(P);
+    for (std::size_t c = 0; c < P; ++c) {
+        volume[c] = g.openVolume(c), diagonal[c] = volume[c], ij[c] = {g.ijk(c)[0], g.ijk(c)[1]};
+        for (std::size_t f = 0; f < 4; ++f) {
+            const auto nb = g.neighbors(c)[f];
+            lateral[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+            weight[c][f] = nb >= 0 ? kappa * g.faceFraction(c, int(f)) * g.cellSize() : 0.0;
+            diagonal[c] += weight[c][f];
+        }
+    }
+    for (const bool symmetric : {true, false}) {
+        if (!symmetric) volume[3] *= 1.001, diagonal[3] += 0.001 * volume[3] / 1.001;
+        SectionModes modes = sectionModes(diagonal, lateral, weight, volume, ij);
+        EXPECT_EQ(modes.classes(), symmetric ? 4u : 1u);
+        const std::size_t layers = 3;
+        std::vector<double> a(layers * P), alpha(layers * P), c(layers * P);
+        for (std::size_t k = 0; k < a.size(); ++k) a[k] = std::sin(0.37 * double(k)) + 0.5;
+        modes.toModes(a, alpha, layers);
+        for (std::size_t k = 0; k < alpha.size(); ++k) alpha[k] /= modes.lambda[k % P];
+        modes.fromModes(alpha, c, layers);
+        double worst = 0.0;
+        for (std::size_t l = 0; l < layers; ++l)
+            for (std::size_t i = 0; i < P; ++i) {
+                const double* cl = c.data() + l * P;
+                double Mc = diagonal[i] * cl[i];
+                for (std::size_t f = 0; f < 4; ++f) Mc -= weight[i][f] * cl[lateral[i][f]];
+                worst = std::max(worst, std::abs(Mc - a[l * P + i]));
+            }
+        EXPECT_LT(worst, 1e-11) << (symmetric ? "mirrored" : "one class"); // a is of order 1
     }
 }
 
