@@ -204,6 +204,20 @@ void AggregationMultigrid::sweep(Level& L, bool forward)
     }
 }
 
+void AggregationMultigrid::sweepFromZero(Level& L)
+{
+    std::fill(L.z.begin(), L.z.end(), 0.0);
+    if (L.colour[0].empty() && L.colour[1].empty()) return sweep(L, true);
+    // The red cells' neighbours are black, still zero: their relaxation is z = r / d, the same
+    // bits without the six products.
+    const auto& red = L.colour[0];
+    forEachIndex(
+        red.size(), [&](std::size_t k) { L.z[red[k]] = L.r[red[k]] * L.inverseDiag[red[k]]; }, kLightInlineMax);
+    const auto& black = L.colour[1];
+    forEachIndex(
+        black.size(), [&](std::size_t k) { relax(L, black[k]); }, kLightInlineMax);
+}
+
 /// The coarse correction's factor (multigrid.hpp).
 constexpr double kOvercorrection = 1.5;
 
@@ -214,8 +228,7 @@ void AggregationMultigrid::cycle(std::size_t l)
         solveCoarsest();
         return;
     }
-    std::fill(L.z.begin(), L.z.end(), 0.0);
-    sweep(L, true);
+    sweepFromZero(L);
     Level& C = mLevels[l + 1];
     // The residual restricted: each coarse cell sums its children's residuals, computed there.
     forEachIndex(

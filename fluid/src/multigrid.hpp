@@ -48,6 +48,7 @@ private:
                  std::vector<std::array<int, 3>>& coarseIjk, std::vector<std::int32_t>& parent);
     void cycle(std::size_t level);
     void sweep(Level& L, bool forward);
+    void sweepFromZero(Level& L); ///< the forward sweep from z = 0
     void relax(Level& L, std::size_t c);
     static void colour(Level& L, const std::vector<std::array<int, 3>>& ijk);
     void factorCoarsest();
