@@ -21,6 +21,7 @@ add_library(pellet_fluid STATIC
   src/models/implicit_momentum.cpp
   src/models/k_epsilon.cpp
   src/fast_reductions.cpp
+  src/exchange_layout.cpp
   src/filter_modes.cpp
   src/section_modes.cpp
   src/pressure.cpp

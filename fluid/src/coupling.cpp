@@ -46,7 +46,7 @@ void FluidCoupling::setup(World& w, bool restarting)
     if (mFluid.formulation == FluidProperties::Formulation::B && !mModel->solvesModelB())
         throw SetupError("[fluid] model_type: \"B\" is in the plug and volume_averaged models only (model = \"" +
                          mModel->name() + "\" solves model A)");
-    if (mSettings.implicitSlipExchange && (mModel->layered() || !mModel->usesDragCoefficient()))
+    if (mSettings.implicitSlipExchange && !mModel->usesDragCoefficient())
         throw SetupError("[fluid] exchange: \"implicit_slip\" needs model = \"volume_averaged\" with "
                          "implicit_drag = true (the fluid's drag is then all implicit)");
     if (mSettings.implicitSlipExchange && mFluctuation)
@@ -130,11 +130,8 @@ void FluidCoupling::addExplicitForces(ParticleStore& P, double alpha, const std:
 {
     const bool modelB = mFluid.formulation == FluidProperties::Formulation::B;
     const bool archimedes = modelB && !mSettings.bfull; // else the sampled pressure gradient carries buoyancy
-    const bool layered = mModel->layered();
-    const std::size_t perLayer = mGrid->cellsPerLayer();
-    auto sampleSampled = [&](const Stencil& s, const std::vector<Vec3>& f) {
-        return layered ? sampleByLayer(s, f, perLayer) : sample(s, f);
-    };
+    const ExchangeLayout& layout = mModel->exchangeLayout();
+    auto sampleSampled = [&](const Stencil& s, const std::vector<Vec3>& f) { return layout.sample(s, f, *mGrid); };
     for (std::size_t i = 0; i < P.size(); ++i) {
         const Stencil& s = mStencils[i];
         mD[i] = 2.0 * P.radius[i];

@@ -19,7 +19,7 @@ void FluidCoupling::captureFluidStep(StepView& w, double interval)
         for (std::size_t i = 0; i < P.size(); ++i) {
             mMeanDrag[i] = (1.0 / interval) * P.implicitForce.takeImpulse(i);
         }
-    const bool spreadK = P.hasImplicitForce() && !mModel->layered() && mModel->usesDragCoefficient();
+    const bool spreadK = P.hasImplicitForce() && mModel->usesDragCoefficient(); // 3D models only
     if (spreadK)
         c.dragCoefficient = P.implicitForce.coefficients();
     else
@@ -36,19 +36,18 @@ void FluidCoupling::solveFluidStep()
 {
     auto t0 = Clock::now();
     const double filterBefore = mVoids->filterSeconds();
-    if (mModel->layered()) {
-        mVoids->spreadLayers(mMeanDrag, mExchangedDrag);
-    } else {
-        mVoids->spread(mMeanDrag, mExchangedDrag);
-        if (!mCaptured.dragCoefficient.empty())
-            mVoids->spread(std::span<const double>(mCaptured.dragCoefficient), mCellK);
-        if (!mCaptured.slipMomentum.empty()) {
-            // CFDEM's exchange: the fluid's drag -K_c (u - Us_c) with K_c Us_c = sum w K v; at
-            // the step's start K_c u^n - sum w K v, the model's implicit drag the rest.
-            mVoids->spread(std::span<const Vec3>(mCaptured.slipMomentum), mCellSlipMomentum);
-            for (std::size_t c = 0; c < mExchangedDrag.size(); ++c)
-                mExchangedDrag[c] = mCellK[c] * mFields.velocity[c] - mCellSlipMomentum[c];
-        }
+    ExchangeState exchange;
+    mModel->exchangeLayout().spreadDrag(*mVoids, mMeanDrag, mExchangedDrag, exchange);
+    if (!mCaptured.dragCoefficient.empty()) { // a 3D model's implicit drag
+        mVoids->spread(std::span<const double>(mCaptured.dragCoefficient), mCellK);
+        exchange.dragCoefficient = &mCellK;
+    }
+    if (!mCaptured.slipMomentum.empty()) {
+        // CFDEM's exchange: the fluid's drag -K_c (u - Us_c) with K_c Us_c = sum w K v; at
+        // the step's start K_c u^n - sum w K v, the model's implicit drag the rest.
+        mVoids->spread(std::span<const Vec3>(mCaptured.slipMomentum), mCellSlipMomentum);
+        for (std::size_t c = 0; c < mExchangedDrag.size(); ++c)
+            mExchangedDrag[c] = mCellK[c] * mFields.velocity[c] - mCellSlipMomentum[c];
     }
     mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 
@@ -58,9 +57,8 @@ void FluidCoupling::solveFluidStep()
     out.clipped = mVoids->clippedCells();
 
     t0 = Clock::now();
-    ExchangeState exchange{&out.voidFraction, &mSampled.voidFraction, nullptr, nullptr, nullptr};
-    (mModel->layered() ? exchange.dragOnLayers : exchange.dragOnParticles) = &mExchangedDrag;
-    if (!mCaptured.dragCoefficient.empty()) exchange.dragCoefficient = &mCellK;
+    exchange.voidFraction = &out.voidFraction;
+    exchange.previousVoidFraction = &mSampled.voidFraction;
     const double interval = mCaptured.interval;
     out.report = mModel->advance(*mGrid, mFluid, mCaptured.time - interval, interval, exchange, mFields);
     mCosts.model += since(t0);
@@ -127,20 +125,13 @@ void FluidCoupling::prepareSampling(SampledStep& step)
     if (step.viscousStressSampled)
         adjoint(mFields.viscousStress, step.viscousStress);
     else
-        step.viscousStress.assign(mModel->layered() ? std::size_t(mGrid->layers()) : mGrid->size(), Vec3{});
+        step.viscousStress.assign(mModel->exchangeLayout().sampledSize(*mGrid), Vec3{});
     mCosts.exchange += since(t0) - (mVoids->filterSeconds() - filterBefore);
 }
 
 void FluidCoupling::adjoint(const std::vector<Vec3>& field, std::vector<Vec3>& sampled)
 {
-    if (!mModel->layered()) {
-        sampled = field;
-        return mVoids->adjoint(sampled);
-    }
-    const std::size_t perLayer = mGrid->cellsPerLayer(), layers = std::size_t(mGrid->layers());
-    sampled.resize(layers);
-    for (std::size_t l = 0; l < layers; ++l) sampled[l] = field[l * perLayer];
-    mVoids->adjointLayers(sampled);
+    mModel->exchangeLayout().prepareSampling(*mVoids, *mGrid, field, sampled);
 }
 
 } // namespace pellet::fluid

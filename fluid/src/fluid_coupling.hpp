@@ -4,6 +4,7 @@
 // coupling_step.cpp the fluid step (capture, exchange, map, advance, install), coupling_state.cpp
 // what it reports and saves (timings, fields, probes, the restart state).
 #include "coupling.hpp"
+#include "exchange_layout.hpp"
 #include "fluid_step_runner.hpp"
 #include "interpolate.hpp"
 #include "pellet/engine/world.hpp"

@@ -27,6 +27,9 @@ struct FluidProperties {
     double superficialVelocity(double t) const;
 };
 
+class ExchangeLayout;
+const ExchangeLayout& cellExchange();
+
 /// Per-cell fields the particles see.
 struct CellFields {
     std::vector<Vec3> velocity;                                  ///< interstitial fluid velocity [m/s]
@@ -63,10 +66,9 @@ class FluidModel {
 public:
     virtual ~FluidModel() = default;
     virtual std::string name() const = 0;
-    /// A layered model reads the exchanged drag as layer totals and returns a pressure gradient
-    /// and a viscous stress uniform over each layer; the coupling then filters both in 1D, which
-    /// is exact and far cheaper (VoidFraction::spreadLayers).
-    virtual bool layered() const { return false; }
+    /// Where the model reads the exchanged drag and where the fields it returns for the
+    /// particles live: per cell, or per axial layer for a layered model (exchange_layout.hpp).
+    virtual const ExchangeLayout& exchangeLayout() const { return cellExchange(); }
     /// Whether the model uses ExchangeState::dragCoefficient (spreading it costs a 3D filter).
     virtual bool usesDragCoefficient() const { return false; }
     /// Whether the model solves FluidProperties::Formulation::B (else it refuses it at set-up).

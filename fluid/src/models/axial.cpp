@@ -11,6 +11,7 @@
 // explicit. A grad-div term gamma d/dz (dj/dz + d eps/dt) in the momentum (implicit) damps the
 // acoustic modes (gamma = 2 c L / pi damps the slowest critically) and vanishes when continuity
 // holds. As c grows the solution tends to the incompressible one (residual reported).
+#include "../exchange_layout.hpp"
 #include "../model.hpp"
 #include "imex.hpp"
 
@@ -49,7 +50,7 @@ public:
         SUNContext_Free(&mCtx);
     }
     std::string name() const override { return "axial"; }
-    bool layered() const override { return true; }
+    const ExchangeLayout& exchangeLayout() const override { return layerExchange(); }
 
     void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
     {

@@ -3,6 +3,7 @@
 // steady momentum balance (model A, no advection, no wall shear) gives its pressure gradient:
 //     0 = -eps_l dp/dz + eps_l rho_f g_z - f_l,   f_l = (drag on the layer's particles)/V_l,
 // so dp/dz = rho_f g_z - f_l/eps_l, uniform over the layer.
+#include "../exchange_layout.hpp"
 #include "../model.hpp"
 
 namespace pellet::fluid {
@@ -12,7 +13,7 @@ namespace {
 class PlugModel final : public FluidModel {
 public:
     std::string name() const override { return "plug"; }
-    bool layered() const override { return true; }
+    const ExchangeLayout& exchangeLayout() const override { return layerExchange(); }
     bool solvesModelB() const override { return true; }
 
     void initialize(const Grid& grid, const FluidProperties& fluid, double t, CellFields& fields) override
