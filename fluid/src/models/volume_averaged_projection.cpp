@@ -104,7 +104,8 @@ double VolumeAveraged::pressureDrop() const
 
 void VolumeAveraged::updateFields(CellFields& fields)
 {
-    buildViscous(mViscousPlain, false); // for div tau, with this step's nu_t
+    // For div tau, with this step's nu_t; laminar, it depends on the grid alone.
+    if (mTurbulence || mViscousPlain.diag.size() != mGrid->size()) buildViscous(mViscousPlain, false);
     if (mInverseEps.size() != mEps.size()) rebuildViscous();
     const std::size_t n = mGrid->size();
     mGradP.resize(n);
