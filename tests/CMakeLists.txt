@@ -76,6 +76,7 @@ endforeach()
 pellet_test(test_fluid
   fluid/test_drag.cpp
   fluid/test_drag_fluctuation.cpp
+  fluid/test_exchange_layout.cpp
   fluid/test_fluid_scene.cpp
   fluid/test_void_fraction.cpp
   fluid/test_pressure.cpp)
