@@ -65,6 +65,9 @@ void writeHeightAndLoads(const Run& run, const AnalyzeOptions& o, const BedHeigh
     sum["F_zb"] = text(loads.bottomVertical.mean), sum["F_nw"] = text(loads.wallNormal.mean);
     sum["F_tw"] = text(loads.wallTangential.mean), sum["F_zw"] = text(loads.wallVertical.mean);
     md << std::setprecision(6) << "# Analysis of " << o.path << "\n\n"
+       << (run.file.status() == "completed"
+               ? ""
+               : "- a run that did not complete (" + run.file.status() + "): up to its last snapshot\n")
        << "- particles: " << last.id.size() << ", snapshots: " << run.file.snapshotCount()
        << ", last at t = " << last.time << " s; averages over t >= " << run.from << " s\n"
        << "- bed height (" << def.describe() << ", above z = " << run.bottom << " m): " << h.mean << " m, std " << h.std
@@ -76,10 +79,10 @@ void writeHeightAndLoads(const Run& run, const AnalyzeOptions& o, const BedHeigh
        << "- " << (o.fluidDensity > 0.0 ? "buoyant " : "") << "weight of the bed (g = " << o.gravity << " m/s^2, fluid "
        << o.fluidDensity << " kg/m^3): " << run.weight << " N; (F_zb + F_zw) / weight = " << support / run.weight
        << "\n";
-    js << std::setprecision(8) << "{\"file\":" << json(o.path) << ",\"particles\":" << last.id.size()
-       << ",\"time\":" << last.time << ",\"window_from\":" << run.from << ",\"mean_diameter\":" << run.diameter
-       << ",\"bed_height\":{\"definition\":" << json(def.describe()) << ",\"mean\":" << h.mean << ",\"std\":" << h.std
-       << ",\"samples\":" << h.samples << ",\"time\":";
+    js << std::setprecision(8) << "{\"file\":" << json(o.path) << ",\"status\":" << json(run.file.status())
+       << ",\"particles\":" << last.id.size() << ",\"time\":" << last.time << ",\"window_from\":" << run.from
+       << ",\"mean_diameter\":" << run.diameter << ",\"bed_height\":{\"definition\":" << json(def.describe())
+       << ",\"mean\":" << h.mean << ",\"std\":" << h.std << ",\"samples\":" << h.samples << ",\"time\":";
     jsonList(js, run.times);
     js << ",\"height\":";
     jsonList(js, run.heights);
@@ -320,7 +323,7 @@ void writeFluid(const Run& run, std::ostream& md, std::ostream& js)
 
 int analyze(const AnalyzeOptions& o)
 {
-    const OutputFile f(o.path);
+    const OutputFile f(o.path, o.partial ? OutputFile::Accept::Closed : OutputFile::Accept::Completed);
     const BedHeightDefinition def = BedHeightDefinition::parse(o.heightDefinition);
     Run run{f};
     run.bottom = bottomLevel(f.walls());

@@ -14,6 +14,7 @@ struct AnalyzeOptions {
     double fluidDensity = 0.0;   ///< for the buoyant weight [kg/m^3]
     double shellTolerance = 0.0; ///< shell layer half-width [m]; 0: d/4
     bool plots = false;          ///< also write the pictures
+    bool partial = false;        ///< also a run that pellet closed after an interruption or failure
 };
 
 /// Writes OUTPUT.analysis.json, OUTPUT.analysis.md and OUTPUT.analysis.csv (and the pictures with `plots`); returns

@@ -32,6 +32,9 @@ void declareOptions(CLI::App& app, pellet::cli::AnalyzeOptions& o)
         ->check(CLI::Range(0.0, 1e5));
     app.add_option("--shell-tolerance", o.shellTolerance, "shell layer half-width [m] (default: d/4)");
     app.add_flag("--plots", o.plots, "also write the pictures (PNG, matplotlib)");
+    app.add_flag("--partial", o.partial,
+                 "also analyse a run that did not complete but that pellet closed (interrupted or failed), up to "
+                 "its last snapshot");
 }
 
 } // namespace

@@ -40,7 +40,8 @@ std::vector<std::string> children(hid_t group)
 
 } // namespace
 
-OutputFile::OutputFile(const std::filesystem::path& path) : mPath(path), mHandle(std::make_unique<Handle>())
+OutputFile::OutputFile(const std::filesystem::path& path, Accept accept)
+    : mPath(path), mHandle(std::make_unique<Handle>())
 {
     const std::string p = path.string();
     if (!std::filesystem::is_regular_file(path)) throw AnalysisError(p + ": no such file");
@@ -55,8 +56,15 @@ OutputFile::OutputFile(const std::filesystem::path& path) : mPath(path), mHandle
         throw AnalysisError(p + ": an HDF5 file, but not a pellet output (no /pellet, /snapshots or /walls)");
     try {
         auto meta = h5::openGroup(f, "pellet");
-        if (H5Aexists(meta, "complete") <= 0 || h5::readAttribute<std::uint8_t>(meta, "complete") != 1)
-            throw AnalysisError(p + ": a pellet output of a run that did not complete");
+        const bool complete = H5Aexists(meta, "complete") > 0 && h5::readAttribute<std::uint8_t>(meta, "complete") == 1;
+        if (!complete) {
+            mStatus = H5Aexists(meta, "status") > 0 ? h5::readStringAttribute(meta, "status") : "";
+            if (accept == Accept::Completed || (mStatus != "interrupted" && mStatus != "failed"))
+                throw AnalysisError(p + ": a pellet output of a run that did not complete" +
+                                    (mStatus == "interrupted" || mStatus == "failed"
+                                         ? " (" + mStatus + "; --partial analyses it up to where it stopped)"
+                                         : " (killed before pellet could close it)"));
+        }
         auto scene = h5::openGroup(f, "scene");
         // A dataset; outputs written before the scene text outgrew attributes hold an attribute.
         mSceneText = H5Lexists(scene, "text", H5P_DEFAULT) > 0 ? h5::readText(scene, "text")

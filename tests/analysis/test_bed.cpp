@@ -84,7 +84,24 @@ TEST(OutputFile, FilesThatAreNotWholePelletOutputsGiveClearErrors)
         H5Gclose(g);
         H5Fclose(f);
     }
-    expectError(dir.path / "incomplete.h5", "did not complete");
+    expectError(dir.path / "incomplete.h5", "killed before pellet could close it");
+    // One that pellet closed after an interruption opens with Accept::Closed, and says so.
+    {
+        const hid_t f = H5Fopen((dir.path / "incomplete.h5").string().c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        const hid_t g = H5Gopen2(f, "pellet", H5P_DEFAULT);
+        const hid_t type = H5Tcopy(H5T_C_S1);
+        H5Tset_size(type, 11);
+        const hid_t space = H5Screate(H5S_SCALAR);
+        H5Adelete(g, "status");
+        const hid_t a = H5Acreate2(g, "status", type, space, H5P_DEFAULT, H5P_DEFAULT);
+        H5Awrite(a, type, "interrupted");
+        H5Aclose(a), H5Sclose(space), H5Tclose(type), H5Gclose(g), H5Fclose(f);
+    }
+    expectError(dir.path / "incomplete.h5", "interrupted; --partial analyses it");
+    const OutputFile closed(dir.path / "incomplete.h5", OutputFile::Accept::Closed);
+    EXPECT_EQ(closed.status(), "interrupted");
+    EXPECT_EQ(closed.snapshotCount(), OutputFile(output).snapshotCount());
+    EXPECT_EQ(OutputFile(output).status(), "completed");
 }
 
 #include "pellet/analysis/regime.hpp"

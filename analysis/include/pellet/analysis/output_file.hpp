@@ -52,7 +52,11 @@ struct WallSeries {
 
 class OutputFile {
 public:
-    explicit OutputFile(const std::filesystem::path& path);
+    /// Which files open: only a completed run's, or also one that pellet closed after an
+    /// interruption or a failure (its status attribute says which), whose snapshots end where
+    /// the run stopped. A file pellet could not close (killed) opens neither way.
+    enum class Accept { Completed, Closed };
+    explicit OutputFile(const std::filesystem::path& path, Accept accept = Accept::Completed);
     ~OutputFile();
     OutputFile(OutputFile&&) noexcept;
 
@@ -64,6 +68,8 @@ public:
     const std::vector<WallInfo>& walls() const { return mWalls; }
     const WallSeries& wallSeries() const { return mSeries; }
     const std::string& sceneText() const { return mSceneText; }
+    /// "completed", "interrupted" or "failed".
+    const std::string& status() const { return mStatus; }
     /// A column of /timeseries (e.g. "probes/fluid/pressure_drop"), one value per sample of
     /// wallSeries().time; empty when the file has none.
     std::vector<double> series(const std::string& name) const;
@@ -76,6 +82,7 @@ private:
     std::vector<WallInfo> mWalls;
     WallSeries mSeries;
     std::string mSceneText;
+    std::string mStatus = "completed";
     struct Handle;
     std::unique_ptr<Handle> mHandle;
 };
