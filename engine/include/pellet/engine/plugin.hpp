@@ -19,7 +19,7 @@
 namespace pellet {
 
 class World;
-class ParticleStore;
+struct ParticleStore;
 class Probes;
 struct EngineSettings;
 
