@@ -146,6 +146,7 @@ void Grid::connectCells()
     const double h = mH;
     static constexpr int dir[6][3] = {{-1, 0, 0}, {1, 0, 0}, {0, -1, 0}, {0, 1, 0}, {0, 0, -1}, {0, 0, 1}};
     mNeighbors.resize(mIjk.size());
+    mNeighborsOrSelf.resize(mIjk.size());
     mFace.resize(mIjk.size());
     for (std::size_t c = 0; c < mIjk.size(); ++c)
         for (int f = 0; f < 6; ++f) {
@@ -154,6 +155,7 @@ void Grid::connectCells()
             if (mWraps) wrap(a, b, z);
             const std::int32_t n = findInTree(a, b, z);
             mNeighbors[c][std::size_t(f)] = n;
+            mNeighborsOrSelf[c][std::size_t(f)] = n >= 0 ? std::uint32_t(n) : std::uint32_t(c);
             // A face's open fraction: axial faces are open where the cross-section is (the
             // cell's own fraction); a lateral face is a segment of the cross-section's boundary
             // line times the layer height, open where the segment is inside the region.

@@ -11,12 +11,6 @@ namespace pellet::fluid {
 
 PressureEquation::PressureEquation(const Grid& grid, Preconditioner preconditioner) : mGrid(grid)
 {
-    mNeighbor.resize(grid.size());
-    for (std::size_t c = 0; c < grid.size(); ++c)
-        for (std::size_t f = 0; f < 6; ++f) {
-            const auto nb = grid.neighbors(c)[f];
-            mNeighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
-        }
     if (preconditioner == Preconditioner::Multigrid) mMultigrid = std::make_unique<AggregationMultigrid>(grid);
 }
 
@@ -70,7 +64,8 @@ double PressureEquation::product(const std::vector<double>& x, std::size_t c) co
 {
     // Without a branch: a missing neighbour is the cell itself with a zero coefficient.
     double s = mDiag[c] * x[c];
-    for (std::size_t f = 0; f < 6; ++f) s -= mCoef[c][f] * x[mNeighbor[c][f]];
+    const auto& nb = mGrid.neighborsOrSelf(c);
+    for (std::size_t f = 0; f < 6; ++f) s -= mCoef[c][f] * x[nb[f]];
     return s;
 }
 

@@ -14,7 +14,6 @@
 #include "pellet/fluid/grid.hpp"
 
 #include <array>
-#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -45,7 +44,6 @@ private:
     const Grid& mGrid;
     std::vector<double> mR, mZ, mP, mQ; ///< PCG's residual, preconditioned residual, direction, A p
     std::vector<std::array<double, 6>> mCoef;
-    std::vector<std::array<std::uint32_t, 6>> mNeighbor; ///< the cell itself where none (its coefficient 0)
     std::vector<double> mOutlet, mDiag;
     // The two-level preconditioner's coarse problem: one unknown per layer (R sums a layer's
     // cells), A_c = R A R^T, tridiagonal; its LDL^T pivots and couplings.

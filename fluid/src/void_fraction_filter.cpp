@@ -235,7 +235,7 @@ const VoidFraction::SectionStencil& VoidFraction::sectionStencil()
         for (std::size_t f = 0; f < 4; ++f) {
             const std::int32_t nb = g.neighbors(c)[f];
             const double a = nb >= 0 ? kappa * g.faceFraction(c, int(f)) * h : 0.0; // kappa A_f / h
-            S.lateral[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+            S.lateral[c][f] = g.neighborsOrSelf(c)[f];
             S.weight[c][f] = a;
             lateral += a;
         }

@@ -103,11 +103,7 @@ void KEpsilon::advanceImplicit(const FluidProperties& fluid, double t, double dt
     const double h = g.cellSize(), nu = fluid.viscosity / fluid.density;
     if (mA.diag.size() != n) {
         mA.resize(n);
-        for (std::size_t c = 0; c < n; ++c)
-            for (std::size_t f = 0; f < 6; ++f) {
-                const auto nb = g.neighbors(c)[f];
-                mA.neighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
-            }
+        for (std::size_t c = 0; c < n; ++c) mA.neighbor[c] = g.neighborsOrSelf(c);
     }
     mProduction.resize(n);
     mB.resize(n);

@@ -134,7 +134,7 @@ void VolumeAveraged::buildViscous(ViscousStencil& S, bool withEps) const
         double total = 0.0;
         for (std::size_t f = 0; f < 6; ++f) {
             const auto nb = g.neighbors(c)[f];
-            S.neighbor[c][f] = nb >= 0 ? std::uint32_t(nb) : std::uint32_t(c);
+            S.neighbor[c][f] = g.neighborsOrSelf(c)[f];
             if (nb < 0) continue;
             const double e = withEps ? 0.5 * (mEps[c] + mEps[std::size_t(nb)]) : 1.0;
             const double a = faceViscosity(c, std::size_t(nb), nu) * e * g.faceFraction(c, int(f)) * area() / h;

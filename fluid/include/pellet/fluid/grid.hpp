@@ -70,6 +70,9 @@ public:
     double openVolume(std::size_t c) const { return mOpen[c] * cellVolume(); }
     /// Neighbours -x, +x, -y, +y, -z, +z (-1 across a wall, the inlet or the outlet).
     const std::array<std::int32_t, 6>& neighbors(std::size_t c) const { return mNeighbors[c]; }
+    /// The same with the cell itself where there is none: stencils give that entry a zero
+    /// coefficient, so their loops need no branch.
+    const std::array<std::uint32_t, 6>& neighborsOrSelf(std::size_t c) const { return mNeighborsOrSelf[c]; }
     /// Open area fraction of the face between c and its neighbour in direction f (0..5).
     double faceFraction(std::size_t c, int f) const { return mFace[c][std::size_t(f)]; }
 
@@ -107,6 +110,7 @@ private:
     std::vector<std::array<int, 3>> mIjk;
     std::vector<double> mOpen;
     std::vector<std::array<std::int32_t, 6>> mNeighbors;
+    std::vector<std::array<std::uint32_t, 6>> mNeighborsOrSelf;
     std::vector<std::array<double, 6>> mFace;
     std::vector<double> mWallArea, mWallDistance;
     struct Index; // the OpenVDB tree
